@@ -1,0 +1,5 @@
+foreach(plugin hold position cerebellar)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${plugin}/CMakeLists.txt)
+    add_subdirectory(${plugin})
+  endif()
+endforeach()
