@@ -1,4 +1,4 @@
-foreach(backend mock)
+foreach(backend mock dds)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${backend}/CMakeLists.txt)
     add_subdirectory(${backend})
   endif()

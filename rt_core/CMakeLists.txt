@@ -3,12 +3,16 @@
 add_library(purkinje_types INTERFACE)
 target_include_directories(purkinje_types INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/types/include> $<INSTALL_INTERFACE:include>)
+# The plugin API headers need C++17 (an out-of-tree plugin inherits that, not our C++20).
+target_compile_features(purkinje_types INTERFACE cxx_std_17)
+set_target_properties(purkinje_types PROPERTIES EXPORT_NAME types)
 add_library(purkinje::types ALIAS purkinje_types)
 
 add_library(purkinje_plugin_api INTERFACE)
 target_include_directories(purkinje_plugin_api INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/plugin_api/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(purkinje_plugin_api INTERFACE purkinje_types)
+set_target_properties(purkinje_plugin_api PROPERTIES EXPORT_NAME plugin_api)
 add_library(purkinje::plugin_api ALIAS purkinje_plugin_api)
 
 add_library(purkinje_hal_api INTERFACE)
@@ -17,10 +21,31 @@ target_include_directories(purkinje_hal_api INTERFACE
 target_link_libraries(purkinje_hal_api INTERFACE purkinje_types)
 add_library(purkinje::hal_api ALIAS purkinje_hal_api)
 
+# The lock-free hand-over primitives (SPSC ring, latest-value box): header-only, no deps, so
+# a HAL backend with threads of its own can use them without seeing the loop.
+add_library(purkinje_lockfree INTERFACE)
+target_include_directories(purkinje_lockfree INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/lockfree/include)
+add_library(purkinje::lockfree ALIAS purkinje_lockfree)
+
+# JSON string quoting shared by every part that writes JSON (off-RT text, no deps).
+add_library(purkinje_json INTERFACE)
+target_include_directories(purkinje_json INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/json/include)
+add_library(purkinje::json ALIAS purkinje_json)
+
 # The loop and its lock-free primitives: no Simbody, no DDS, no YAML.
 add_library(purkinje_rt_core STATIC
+  src/command_guard.cpp
+  src/control_channel.cpp
   src/control_loop.cpp
+  src/controller_manager.cpp
+  src/plugin_loader.cpp
+  src/rt_setup.cpp
+  src/telemetry_logger.cpp
+  src/tick_stats.cpp
 )
 target_include_directories(purkinje_rt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(purkinje_rt_core PUBLIC purkinje_plugin_api purkinje_hal_api Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(purkinje_rt_core PUBLIC purkinje_plugin_api purkinje_hal_api purkinje_lockfree Threads::Threads
+  PRIVATE purkinje_json ${CMAKE_DL_LIBS})
+set_source_files_properties(src/plugin_loader.cpp PROPERTIES COMPILE_DEFINITIONS
+  "PURKINJE_PLUGIN_INSTALL_FULL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}/purkinje/plugins\"")
 add_library(purkinje::rt_core ALIAS purkinje_rt_core)

@@ -1,14 +1,22 @@
 // The periodic loop: HAL read -> reference -> controller update -> HAL write, once per tick.
 // Wall-clock mode sleeps to absolute CLOCK_MONOTONIC deadlines; lockstep mode lets a
 // backend that steps_time() advance time, so a simulation runs as fast as it can.
+// Controllers switch at a tick boundary while the loop runs (request_switch), a faulty
+// controller gives way to a fallback in the tick it faults, and every command passes the
+// CommandGuard (see command_guard.hpp for the torque-step bound) before HAL write.
+// Stale state (a read() that returns Status::stale) does not stop the loop: it suspends the
+// controller, holds, and resumes it bumplessly when fresh state returns.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 
+#include "purkinje/command_guard.hpp"
 #include "purkinje/controller_interface.hpp"
 #include "purkinje/hardware_interface.hpp"
+#include "purkinje/latest_value.hpp"
 #include "purkinje/spsc_ring.hpp"
+#include "purkinje/switch_event.hpp"
 #include "purkinje/tick_stats.hpp"
 
 namespace purkinje {
@@ -18,6 +26,9 @@ enum class ClockMode : std::uint8_t { kWallClock, kLockstep };
 struct LoopConfig {
   double rate_hz = 500.0;
   ClockMode clock = ClockMode::kLockstep;
+  // Wall clock: this many late ticks in a row hand the controller to the fallback, as a
+  // fault does (0: never). One long preemption makes one late tick, not a row of them.
+  std::uint32_t overrun_fault_ticks = 10;
 };
 
 // Fixed-size record of one tick: telemetry (RT -> logger) and per-tick observers.
@@ -27,7 +38,9 @@ struct TickRecord {
   JointState state;
   JointReference reference;
   JointCommand command;
-  double compute_us = 0.0;  // CPU time of read+update+write on the loop thread
+  double compute_us = 0.0;  // CLOCK_MONOTONIC time of read+update+write (vDSO, no syscall)
+  // The HAL had no fresh state: `state` is whatever it left, the command is the loop's hold.
+  bool state_stale = false;
 };
 
 // Desired trajectory, sampled on the RT thread.
@@ -47,8 +60,27 @@ class TickObserver {
 inline constexpr std::size_t kTelemetryCapacity = 1u << 14;
 using TelemetryRing = SpscRing<TickRecord, kTelemetryCapacity>;
 
+// What the loop thread publishes for other threads (a status request on the control channel).
+struct LoopStatus {
+  std::uint64_t ticks = 0;
+  std::uint64_t overruns = 0;
+  std::uint64_t telemetry_dropped = 0;
+  std::uint64_t events_dropped = 0;
+  std::uint64_t stale_ticks = 0;  // ticks held because the HAL had no fresh state
+  bool state_stale = false;       // published at once when it changes
+  double time_s = 0.0;
+  double tick_p50_us = 0.0;
+  double tick_p99_us = 0.0;
+  double tick_max_us = 0.0;
+};
+
+// Publishing costs three histogram scans (a few us), so it happens every this many
+// ticks, after the tick's compute time is taken, and at the end of every run.
+inline constexpr std::uint64_t kStatusPeriodTicks = 128;
+
 class ControlLoop {
  public:
+  // Off-RT. Throws std::invalid_argument on a rate that is not positive and finite.
   ControlLoop(HardwareInterface& hardware, const LoopConfig& config);
 
   // Off-RT, between runs. Null reference holds the present position.
@@ -59,12 +91,61 @@ class ControlLoop {
   // present state and the last command (bumpless). Fails if the HAL lacks its interface.
   Status set_controller(Controller* controller) noexcept;
 
-  // Runs `ticks` ticks on the calling thread (stops early on request_stop or a HAL error).
+  // Off-RT, between runs. Throws std::invalid_argument on a bad rate. Default: effort-limit
+  // check on, no rate limit.
+  void set_command_guard(const CommandGuardConfig& config);
+  const CommandGuard& command_guard() const noexcept { return guard_; }
+
+  // Off-RT, any time; `fallback` configured beforehand. It takes over in the very tick the
+  // controller in charge returns an error, outputs NaN/Inf, a torque beyond its effort limit
+  // or a mode the hardware lacks. Without one (or when it faults too) the loop writes its own
+  // hold (present position, else zero torque) in that tick and the run stops with the fault.
+  Status set_fallback(Controller* fallback) noexcept;
+  Controller* fallback() const noexcept { return fallback_.load(std::memory_order_acquire); }
+
+  // Off-RT, from one thread at a time, also while another thread runs the loop; `next`
+  // configured beforehand. At the start of the next tick `next` is activated from the
+  // present state and the last command, then the old controller deactivated (it keeps its
+  // state); if `next` refuses to activate, the old one stays in charge. Either way an event
+  // is recorded. Fails when a request is still pending or the HAL lacks its interface.
+  Status request_switch(Controller* next) noexcept;
+  // Any thread. True until the loop has acted on the last request.
+  bool switch_pending() const noexcept { return pending_.load(std::memory_order_acquire) != nullptr; }
+  // Any thread. The controller in charge; null when the loop holds by itself. A controller
+  // that is neither in charge, pending nor the fallback is never touched by the loop again,
+  // so the non-RT side may clean it up or unload it.
+  Controller* active_controller() const noexcept { return in_charge_.load(std::memory_order_acquire); }
+
+  // One non-RT reader. Switches and faults, oldest first.
+  bool pop_event(SwitchEvent& out) noexcept { return events_.try_pop(out); }
+  // One non-RT reader. False until the loop first published (see kStatusPeriodTicks).
+  bool load_status(LoopStatus& out) noexcept {
+    published_.load(out);
+    return published_.has_value();
+  }
+
+  // Runs `ticks` ticks on the calling thread (stops early on request_stop or on a HAL or
+  // controller error, which it returns). A stop request is consumed by the run it ends.
+  // A stale read is no error: the loop deactivates the controller in charge (it stays in
+  // charge, suspended), records a kStaleState event and writes its hold every tick: position
+  // at the last good position when the HAL offers position mode, else zero torque (which on
+  // a torque-only arm lets gravity act: such a robot needs its own command-timeout hold),
+  // and nothing at all (kNone) before any state arrived. Pending switches wait. The first
+  // fresh read records kStateRestored and re-activates the controller from that state and
+  // the hold command, as at a switch.
+  // Overrun fault (wall clock, see LoopConfig::overrun_fault_ticks): the controller in charge
+  // is deactivated and the fallback, else the loop's hold, takes over; the run goes on.
   Status run_ticks(std::uint64_t ticks) noexcept;
+  // Any thread, also a signal handler.
   void request_stop() noexcept { stop_.store(true, std::memory_order_relaxed); }
 
   std::uint64_t ticks_done() const noexcept { return tick_; }
+  // Loop time of the next tick: ticks times the period, plus skipped wall-clock periods.
+  double time_s() const noexcept { return static_cast<double>(periods_) * period_s_; }
+  double period_s() const noexcept { return period_s_; }
   std::uint64_t overruns() const noexcept { return overruns_; }
+  std::uint64_t stale_ticks() const noexcept { return stale_ticks_; }
+  bool state_stale() const noexcept { return stale_; }
   std::uint64_t telemetry_dropped() const noexcept { return dropped_; }
   const TickStats& stats() const noexcept { return stats_; }
   void reset_stats() noexcept { stats_.reset(); }
@@ -72,24 +153,50 @@ class ControlLoop {
 
  private:
   Status tick_once() noexcept;
+  Status control_tick(const JointState& state) noexcept;
+  void hold_while_stale(const char* why) noexcept;
+  void restore_from_stale() noexcept;
+  void count_lateness(bool late) noexcept;
+  void take_pending_switch(const JointState& state) noexcept;
+  Status compute_command(const JointState& state, const JointReference& reference) noexcept;
+  void hand_over(Controller& failed, SwitchKind kind, const char* detail, const JointState& state) noexcept;
+  void record_event(SwitchKind kind, const char* from, const char* to, const char* detail) noexcept;
+  void publish_status() noexcept;
+  void hold_command(const JointVector& position_rad) noexcept;
+  Status run_lockstep(std::uint64_t ticks) noexcept;
+  Status run_wall_clock(std::uint64_t ticks) noexcept;
 
   HardwareInterface& hardware_;
   LoopConfig config_;
   double period_s_;
   Controller* controller_ = nullptr;
   bool needs_activate_ = false;
+  bool active_ = false;
   ReferenceSource* reference_ = nullptr;
   TickObserver* observer_ = nullptr;
   TelemetryRing* telemetry_ = nullptr;
   std::atomic<bool> stop_{false};
   std::uint64_t tick_ = 0;
+  std::uint64_t periods_ = 0;  // ticks plus skipped wall-clock periods
   std::uint64_t overruns_ = 0;
   std::uint64_t dropped_ = 0;
   TickStats stats_;
   TickRecord record_;
-  JointCommand command_;
+  JointCommand command_;    // the command last written
+  JointCommand candidate_;  // this tick's command until the guard passes it
+  CommandGuard guard_;
+  std::atomic<Controller*> fallback_{nullptr};
+  std::atomic<Controller*> pending_{nullptr};
+  std::atomic<Controller*> in_charge_{nullptr};
+  SwitchEventRing events_;
+  std::uint64_t events_dropped_ = 0;
+  LatestValue<LoopStatus> published_;
   bool have_state_ = false;
   JointVector hold_position_rad_{};
+  JointVector last_good_position_rad_{};  // of the last fresh read
+  bool stale_ = false;
+  std::uint64_t stale_ticks_ = 0;
+  std::uint32_t late_in_row_ = 0;
   std::int64_t next_deadline_ns_ = 0;
 };
 

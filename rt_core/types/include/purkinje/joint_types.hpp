@@ -46,14 +46,18 @@ struct JointReference {
 };
 
 // RT-safe result: the message is a string literal, never allocated.
+// kStaleState: a HAL has no fresh state to give (none yet, or none for too long); the loop
+// holds and resumes when state returns instead of stopping as on kError.
 struct Status {
-  enum class Code : std::uint8_t { kOk = 0, kError = 1 };
+  enum class Code : std::uint8_t { kOk = 0, kError = 1, kStaleState = 2 };
   Code code = Code::kOk;
   const char* message = "";
 
   static constexpr Status ok() noexcept { return {}; }
   static constexpr Status error(const char* what) noexcept { return {Code::kError, what}; }
+  static constexpr Status stale(const char* what) noexcept { return {Code::kStaleState, what}; }
   constexpr bool is_ok() const noexcept { return code == Code::kOk; }
+  constexpr bool is_stale() const noexcept { return code == Code::kStaleState; }
   constexpr explicit operator bool() const noexcept { return is_ok(); }
 };
 

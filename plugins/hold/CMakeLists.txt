@@ -1,0 +1,1 @@
+purkinje_add_controller_plugin(hold hold_controller.cpp)

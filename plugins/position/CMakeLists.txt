@@ -1,0 +1,1 @@
+purkinje_add_controller_plugin(position position_controller.cpp)

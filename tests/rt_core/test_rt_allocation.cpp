@@ -1,0 +1,145 @@
+// The RT path allocates nothing: loop + hold plugin (through the loader) + mock backend,
+// with the telemetry ring and logger thread running.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <new>
+#include <thread>
+#include <vector>
+
+#include "alloc_guard.hpp"
+#include "purkinje/control_loop.hpp"
+#include "purkinje/hal/mock_hardware.hpp"
+#include "purkinje/plugin_loader.hpp"
+#include "purkinje/telemetry_logger.hpp"
+
+namespace purkinje {
+namespace {
+
+using test::AllocationGuard;
+
+// Keeps the optimiser from deleting an allocation whose result is unused.
+template <class T>
+void escape(T* p) {
+  asm volatile("" : : "g"(p) : "memory");
+}
+
+TEST(AllocationGuard, CountsNewOnThisThread) {
+  AllocationGuard guard;
+  auto* v = new std::vector<double>(100);
+  escape(v);
+  delete v;
+  EXPECT_EQ(guard.allocations(), 2u);  // the vector object and its storage
+}
+
+#if !defined(__SANITIZE_ADDRESS__)
+TEST(AllocationGuard, CountsMallocOnThisThread) {
+  AllocationGuard guard;
+  void* p = std::malloc(64);
+  escape(p);
+  std::free(p);
+  EXPECT_EQ(guard.allocations(), 1u);
+}
+#endif
+
+TEST(AllocationGuard, IgnoresOtherThreads) {
+  std::atomic<bool> go{false};
+  std::atomic<bool> done{false};
+  std::thread other([&] {
+    while (!go.load()) {
+    }
+    auto* v = new std::vector<int>(10);
+    escape(v);
+    delete v;
+    done.store(true);
+  });
+  {
+    AllocationGuard guard;
+    go.store(true);
+    while (!done.load()) {
+    }
+    EXPECT_EQ(guard.allocations(), 0u);
+  }
+  other.join();
+}
+
+TEST(RtPath, LoopWithHoldPluginAndLoggerAllocatesNothing) {
+  constexpr double kRateHz = 500.0;
+  constexpr std::uint64_t kTicks = 5000;
+  const std::vector<std::string> names = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
+  const JointVector limits = {50, 50, 50, 50, 15, 15, 15};
+  hal::MockHardware hw(names.size(), names, limits, true, {CommandMode::kPosition, CommandMode::kTorque},
+                       1.0 / kRateHz);
+  JointState start;
+  start.position_rad = {0.1, -0.5, 0.0, 1.2, 0.0, 0.6, 0.0};
+  start.velocity_rad_s = {0.2, 0.0, 0.0, 0.0, 0.0, 0.0, -0.3};
+  hw.set_state(start);
+
+  LoadedController hold = LoadedController::load("hold", {PURKINJE_TEST_PLUGIN_DIR});
+  ControllerConfig config;
+  config.dof = names.size();
+  config.period_s = 1.0 / kRateHz;
+  config.joint_names = names;
+  config.effort_limit_nm = limits;
+  hold.configure(config);
+
+  auto ring = std::make_unique<TelemetryRing>();
+  const std::string csv = (std::filesystem::temp_directory_path() /
+                           ("purkinje_rt_alloc_" + std::to_string(::getpid()) + ".csv")).string();
+  TelemetryLogger logger(*ring, csv, names);
+  logger.start();
+
+  ControlLoop loop(hw, {kRateHz, ClockMode::kLockstep});
+  loop.set_telemetry(ring.get());
+  ASSERT_TRUE(loop.set_controller(&hold.controller()));
+
+  std::uint64_t allocations = 0;
+  Status status;
+  {
+    AllocationGuard guard;
+    status = loop.run_ticks(kTicks);  // includes the activation on the first tick
+    allocations = guard.allocations();
+  }
+  ASSERT_TRUE(status) << status.message;
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(loop.ticks_done(), kTicks);
+  EXPECT_EQ(hw.last_command().mode, CommandMode::kTorque);
+
+  logger.stop();
+  EXPECT_EQ(loop.telemetry_dropped(), 0u);  // 5000 rows fit the ring whatever the logger does
+  EXPECT_EQ(logger.rows_written(), kTicks);
+  std::filesystem::remove(csv);
+}
+
+// The control for the test above: an allocation inside a tick is seen.
+TEST(RtPath, AllocationInsideATickIsCaught) {
+  struct Allocating final : TickObserver {
+    void on_tick(const TickRecord&) noexcept override {
+      auto* p = new (std::nothrow) double[4];
+      escape(p);
+      delete[] p;
+    }
+  } allocating;
+  hal::MockHardware hw(2, {"a", "b"}, JointVector{}, true, {CommandMode::kTorque}, 0.002);
+  ControlLoop loop(hw, {500.0, ClockMode::kLockstep});
+  loop.set_observer(&allocating);
+  AllocationGuard guard;
+  ASSERT_TRUE(loop.run_ticks(10));
+  EXPECT_EQ(guard.allocations(), 10u);
+}
+
+TEST(RtPath, WallClockLoopAllocatesNothing) {
+  hal::MockHardware hw(2, {"a", "b"}, JointVector{}, false, {CommandMode::kPosition}, 0.002);
+  ControlLoop loop(hw, {500.0, ClockMode::kWallClock});
+  AllocationGuard guard;
+  ASSERT_TRUE(loop.run_ticks(20));
+  EXPECT_EQ(guard.allocations(), 0u);
+}
+
+}  // namespace
+}  // namespace purkinje
