@@ -10,12 +10,22 @@
 
 namespace purkinje::sim {
 
-// Series elastic actuator: rotor --(spring k, damper b)--> link.
+// Series elastic actuator: rotor --(spring k, damper b)--> link. Figures are link-side
+// (after the gearbox). k = 843 / 250 N m/rad (shoulder+elbow / wrist) are often quoted
+// for Baxter but unconfirmed by its maker. J_r and b are our choice (default_sea_params):
+// the rotor-on-spring mode sqrt(k/J_r) sits at 21 Hz (shoulder, elbow) / 25 Hz (wrist),
+// above the few-Hz band of the control and below the 250 Hz Nyquist rate of a 2 ms loop;
+// b damps that mode (zeta = b / 2 sqrt(k J_r) ~ 0.35) as a real spring's hysteresis does.
+// stiffness 0 = a rigid joint: no rotor, the motor torque acts on the link itself.
 struct SeaParams {
   double stiffness_nm_per_rad = 843.0;
   double rotor_inertia_kgm2 = 0.05;
   double damping_nms_per_rad = 5.0;
 };
+
+// Defaults by joint name: {843, 0.05, 5} for shoulder and elbow, {250, 0.01, 1} for the
+// wrist (names ending w0, w1, w2).
+SeaParams default_sea_params(const std::string& joint_name);
 
 struct PidGains {
   double p = 0.0;
@@ -23,13 +33,24 @@ struct PidGains {
   double d = 0.0;
 };
 
-// Real Baxter S1 carries a gravity-assist spring the URDF lacks:
-// tau_assist = -(offset + slope * q_s1), added to the link (see docs/ and validate-dynamics).
+// Real Baxter S1 carries a gravity-assist spring the URDF lacks; it applies
+// tau_assist = -(offset + slope * q_s1) to the link. Sign fixed on the recorded arm
+// (shared/data/baxter-real): with ArmModel's tau_ID (the torque the joint supplies),
+// recorded S1 = tau_ID + (offset + slope q) leaves 1.3-4.5 N m RMS of 16 N m, the other
+// sign 39-42 N m. It helps: S1 must hold ~ -50 N m at q_s1 = 0 and the spring gives -37.
 struct AssistSpring {
   bool enabled = true;
   double offset_nm = 37.3;
   double slope_nm_per_rad = 24.3;
+  std::string joint = "left_s1";
 };
+
+// The maker's Gazebo simulator gains for the joint (by its name's last two letters,
+// s0 ... w2; {0, 0, 0} for an unknown joint). Tuned for a rigid arm: on the series
+// springs E0, E1 and the wrist oscillate and grow (tests/sim position_control_test).
+PidGains gazebo_position_gains(const std::string& joint_name);
+// The gains POSITION mode uses by default: stable on the springs (settle < 1 s).
+PidGains default_position_gains(const std::string& joint_name);
 
 struct ArmConfig {
   std::string urdf_path;
@@ -44,6 +65,7 @@ struct ArmConfig {
   std::vector<double> initial_position_rad;   // empty = zero pose
   double control_period_s = 0.002;
   double integrator_accuracy = 1e-4;
+  std::string integrator = "rk_merson";  // or "semi_explicit_euler2"
 };
 
 // A perturbation a task schedules by trial number.

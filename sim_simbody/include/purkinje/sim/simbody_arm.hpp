@@ -1,0 +1,73 @@
+// Baxter's arm (any URDF revolute chain) with a series elastic actuator per joint, as a
+// lockstep HAL backend: each write() holds the command for one control period and
+// integrates exactly to the period's end.
+//
+//   rotor (J_r, driven by the motor torque) --spring k, damper b-- link (URDF body)
+//
+// read() reports link angle and velocity and effort = k (rotor - link), the spring torque
+// a real SEA measures. TORQUE mode: the command acts on the rotor, saturated at the URDF
+// effort limit. POSITION mode: Baxter-like factory control, a joint PID on the link angle
+// at position_loop_rate_hz plus the model's holding torque, on the rotor, saturated.
+// Perturbation setters, reset and begin_trial are off-RT (between trials).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "purkinje/hardware_interface.hpp"
+#include "purkinje/sim/arm_config.hpp"
+#include "purkinje/sim/arm_model.hpp"
+
+namespace purkinje::sim {
+
+class SimbodyArm final : public HardwareInterface {
+ public:
+  // Throws UrdfError (the URDF) or std::invalid_argument (the config) with the field named.
+  explicit SimbodyArm(const ArmConfig& config);
+  ~SimbodyArm() override;
+  SimbodyArm(const SimbodyArm&) = delete;
+  SimbodyArm& operator=(const SimbodyArm&) = delete;
+
+  const char* name() const noexcept override { return "simbody"; }
+  std::size_t dof() const noexcept override;
+  std::vector<std::string> joint_names() const override;
+  JointVector effort_limit_nm() const noexcept override;
+  bool supports(CommandMode mode) const noexcept override;
+  bool steps_time() const noexcept override { return true; }
+
+  Status read(JointState& state) noexcept override;
+  Status write(const JointCommand& command) noexcept override;
+
+  // Off-RT. Links and rotors at q, at rest; each rotor ahead of its link by the static
+  // deflection of the holding torque, so the arm stays put if the motors hold it.
+  void reset(const JointVector& q_rad);
+  void begin_trial();  // trial time (for Push) restarts at zero
+
+  // Off-RT perturbations; std::nullopt removes one. A payload rebuilds the system
+  // (it adds a body), keeping the arm's state; it starts hanging still.
+  void set_payload(std::optional<Payload> payload);
+  void set_elastic_band(std::optional<ElasticBand> band);
+  void set_push(std::optional<Push> push);
+  void set_block(std::optional<Block> block);
+
+  double time_s() const noexcept;
+  double trial_time_s() const noexcept;
+  double contact_force_n() const noexcept;  // block force magnitude at the last step's end
+  std::array<double, 3> end_effector_position_m() const;
+  JointVector rotor_position_rad() const noexcept;  // rigid joints report the link angle
+  JointVector motor_torque_nm() const noexcept;      // last applied, after saturation
+  // Kinetic + potential (gravity, springs) energy of everything simulated.
+  double mechanical_energy_j() const;
+  const ArmModel& model() const noexcept;
+  const ArmConfig& config() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace purkinje::sim

@@ -1,0 +1,117 @@
+#include "sea_force.hpp"
+
+#include <cmath>
+
+namespace purkinje::sim::detail {
+
+using SimTK::Vec3;
+
+namespace {
+
+Vec3 v3(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+// The band pulls only when stretched past its rest length (a band goes slack).
+double band_stretch_m(const ElasticBand& band, const Vec3& p_ee, Vec3& direction) {
+  const Vec3 d = p_ee - v3(band.anchor_m);
+  const double length = d.norm();
+  if (length <= band.rest_length_m || length == 0.0) return 0.0;
+  direction = d / length;
+  return length - band.rest_length_m;
+}
+
+double block_depth_m(const Block& block, const Vec3& p_ee, Vec3& normal) {
+  normal = SimTK::UnitVec3(v3(block.normal)).asVec3();
+  return -SimTK::dot(p_ee - v3(block.point_m), normal);
+}
+
+}  // namespace
+
+double spring_torque_nm(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s,
+                        std::size_t j) {
+  if (!in.has_rotor(j)) return in.motor_torque_nm[j];
+  const double deflection = bodies.rotors[j].getOneQ(s, 0) - bodies.links[j].getOneQ(s, 0);
+  return in.sea[j].stiffness_nm_per_rad * deflection;
+}
+
+Vec3 block_force_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s) {
+  if (!in.block) return Vec3(0.0);
+  const auto& ee = bodies.links.back();
+  Vec3 n;
+  const double depth = block_depth_m(*in.block, ee.findStationLocationInGround(s, bodies.tool_point), n);
+  if (depth <= 0.0) return Vec3(0.0);
+  const double approach_m_s = -SimTK::dot(ee.findStationVelocityInGround(s, bodies.tool_point), n);
+  // A wall pushes and never pulls: clip the damper's pull when the tool leaves fast.
+  const double push_n = in.block->stiffness_n_per_m * depth + in.block->damping_ns_per_m * approach_m_s;
+  return push_n > 0.0 ? push_n * n : Vec3(0.0);
+}
+
+void SeaForce::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                         SimTK::Vector_<SimTK::Vec3>& /*particle_forces*/,
+                         SimTK::Vector& mobility_forces) const {
+  const ActuatorInputs& in = *in_;
+  const ArmBodies& b = *bodies_;
+  for (std::size_t j = 0; j < in.dof; ++j) {
+    const auto& link = b.links[j];
+    const double q = link.getOneQ(s, 0);
+    const double qdot = link.getOneU(s, 0);
+    double link_torque = -in.link_damping_nms_per_rad[j] * qdot;
+    if (in.has_rotor(j)) {
+      const auto& rotor = b.rotors[j];
+      const double sea_torque = in.sea[j].stiffness_nm_per_rad * (rotor.getOneQ(s, 0) - q) +
+                                in.sea[j].damping_nms_per_rad * (rotor.getOneU(s, 0) - qdot);
+      link_torque += sea_torque;
+      rotor.applyOneMobilityForce(s, 0, in.motor_torque_nm[j] - sea_torque, mobility_forces);
+    } else {
+      link_torque += in.motor_torque_nm[j];
+    }
+    if (static_cast<int>(j) == in.assist_index) {
+      link_torque -= in.assist.offset_nm + in.assist.slope_nm_per_rad * q;
+    }
+    link.applyOneMobilityForce(s, 0, link_torque, mobility_forces);
+  }
+
+  if (!in.band && !in.push && !in.block) return;
+  const auto& ee = b.links.back();
+  Vec3 force_n(0.0);
+  if (in.band) {
+    Vec3 direction;
+    const double stretch = band_stretch_m(*in.band, ee.findStationLocationInGround(s, b.tool_point), direction);
+    force_n -= in.band->stiffness_n_per_m * stretch * direction;
+  }
+  if (in.push) {
+    const double t = s.getTime() - in.trial_start_s;
+    if (t >= in.push->start_s && t < in.push->start_s + in.push->duration_s) force_n += v3(in.push->force_n);
+  }
+  force_n += block_force_n(in, b, s);
+  ee.applyForceToBodyPoint(s, b.tool_point, force_n, body_forces);
+}
+
+SimTK::Real SeaForce::calcPotentialEnergy(const SimTK::State& s) const {
+  const ActuatorInputs& in = *in_;
+  const ArmBodies& b = *bodies_;
+  double energy_j = 0.0;
+  for (std::size_t j = 0; j < in.dof; ++j) {
+    const double q = b.links[j].getOneQ(s, 0);
+    if (in.has_rotor(j)) {
+      const double deflection = b.rotors[j].getOneQ(s, 0) - q;
+      energy_j += 0.5 * in.sea[j].stiffness_nm_per_rad * deflection * deflection;
+    }
+    if (static_cast<int>(j) == in.assist_index) {
+      energy_j += in.assist.offset_nm * q + 0.5 * in.assist.slope_nm_per_rad * q * q;
+    }
+  }
+  const auto& ee = b.links.back();
+  if (in.band) {
+    Vec3 direction;
+    const double stretch = band_stretch_m(*in.band, ee.findStationLocationInGround(s, b.tool_point), direction);
+    energy_j += 0.5 * in.band->stiffness_n_per_m * stretch * stretch;
+  }
+  if (in.block) {
+    Vec3 n;
+    const double depth = block_depth_m(*in.block, ee.findStationLocationInGround(s, b.tool_point), n);
+    if (depth > 0.0) energy_j += 0.5 * in.block->stiffness_n_per_m * depth * depth;
+  }
+  return energy_j;
+}
+
+}  // namespace purkinje::sim::detail

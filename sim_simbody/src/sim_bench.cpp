@@ -1,0 +1,39 @@
+#include "purkinje/sim/sim_bench.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "purkinje/sim/simbody_arm.hpp"
+
+namespace purkinje::sim {
+
+double measure_real_time_factor(const ArmConfig& config, double simulated_s, CommandMode mode) {
+  if (mode != CommandMode::kTorque && mode != CommandMode::kPosition) {
+    throw std::invalid_argument("measure_real_time_factor: mode must be torque or position");
+  }
+  SimbodyArm arm(config);
+  JointState state;
+  arm.read(state);
+  const JointVector q0 = state.position_rad;
+  const JointVector hold = arm.model().holding_torque_nm(q0);
+  JointCommand cmd;
+  cmd.mode = mode;
+  cmd.dof = arm.dof();
+  // 0.5 Hz, 0.1 rad / 2 N m: enough motion to exercise the springs, inside every limit.
+  constexpr double kFrequency_hz = 0.5;
+  const auto steps = static_cast<long>(std::ceil(simulated_s / config.control_period_s));
+  const auto start = std::chrono::steady_clock::now();
+  for (long k = 0; k < steps; ++k) {
+    const double wave = std::sin(2.0 * M_PI * kFrequency_hz * k * config.control_period_s);
+    for (std::size_t j = 0; j < cmd.dof; ++j) {
+      cmd.position_rad[j] = q0[j] + 0.1 * wave;
+      cmd.torque_nm[j] = hold[j] + 2.0 * wave;
+    }
+    if (!arm.write(cmd)) throw std::runtime_error("measure_real_time_factor: write failed");
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return static_cast<double>(steps) * config.control_period_s / wall_s;
+}
+
+}  // namespace purkinje::sim

@@ -1,0 +1,189 @@
+#include "purkinje/sim/urdf_chain.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <Simbody.h>
+#include <urdf_parser/urdf_parser.h>
+
+namespace purkinje::sim {
+namespace {
+
+using SimTK::Mat33;
+using SimTK::Rotation;
+using SimTK::Transform;
+using SimTK::Vec3;
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw UrdfError(path + ": " + what);
+}
+
+Transform to_transform(const urdf::Pose& pose) {
+  const urdf::Rotation& r = pose.rotation;
+  const Rotation rotation(SimTK::Quaternion(r.w, r.x, r.y, r.z));
+  return Transform(rotation, Vec3(pose.position.x, pose.position.y, pose.position.z));
+}
+
+// URDF rpy: fixed-axis X, then Y, then Z.
+std::array<double, 3> to_rpy(const Rotation& rotation) {
+  const Vec3 a = rotation.convertThreeAxesRotationToThreeAngles(
+      SimTK::SpaceRotationSequence, SimTK::XAxis, SimTK::YAxis, SimTK::ZAxis);
+  return {a[0], a[1], a[2]};
+}
+
+// Mass, first moment and inertia about the frame origin: the sums lumping needs.
+struct MassSum {
+  double mass_kg = 0.0;
+  Vec3 first_moment_kgm{0.0};
+  Mat33 inertia_origin_kgm2{0.0};
+};
+
+Mat33 point_inertia(double mass_kg, const Vec3& p) {
+  return mass_kg * (SimTK::dot(p, p) * Mat33(1.0) - p * ~p);
+}
+
+void add_link(const std::string& path, const urdf::Link& link, const Transform& X_FL, MassSum& sum) {
+  if (!link.inertial) return;
+  const urdf::Inertial& in = *link.inertial;
+  if (!(in.mass > 0.0)) {
+    fail(path, "link '" + link.name + "': <inertial><mass value> must be > 0 kg, got " +
+                   std::to_string(in.mass));
+  }
+  const Transform X_FI = X_FL * to_transform(in.origin);
+  Mat33 inertia_I(in.ixx, in.ixy, in.ixz,
+                  in.ixy, in.iyy, in.iyz,
+                  in.ixz, in.iyz, in.izz);
+  const Mat33 R = X_FI.R().asMat33();
+  const Vec3 com = X_FI.p();
+  sum.mass_kg += in.mass;
+  sum.first_moment_kgm += in.mass * com;
+  sum.inertia_origin_kgm2 += R * inertia_I * ~R + point_inertia(in.mass, com);
+}
+
+// Lumps `link` and every link welded below it; returns the deepest welded frame seen.
+void lump_fixed_subtree(const std::string& path, const urdf::Link& link, const Transform& X_FL,
+                        int depth, MassSum& sum, int& deepest, Transform& X_F_deepest) {
+  add_link(path, link, X_FL, sum);
+  if (depth > deepest) {
+    deepest = depth;
+    X_F_deepest = X_FL;
+  }
+  for (const auto& joint : link.child_joints) {
+    if (joint->type != urdf::Joint::FIXED) continue;
+    for (const auto& child : link.child_links) {
+      if (child->name != joint->child_link_name) continue;
+      lump_fixed_subtree(path, *child, X_FL * to_transform(joint->parent_to_joint_origin_transform),
+                         depth + 1, sum, deepest, X_F_deepest);
+    }
+  }
+}
+
+Inertial to_inertial(const MassSum& sum) {
+  Inertial out;
+  out.mass_kg = sum.mass_kg;
+  const Vec3 com = sum.first_moment_kgm / sum.mass_kg;
+  const Mat33 I = sum.inertia_origin_kgm2 - point_inertia(sum.mass_kg, com);
+  out.com_m = {com[0], com[1], com[2]};
+  out.inertia_com_kgm2 = {I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)};
+  return out;
+}
+
+// Pose of `link` in `ancestor` when only fixed joints lie between them.
+bool welded_pose(const urdf::ModelInterface& model, const std::string& ancestor,
+                 const std::string& link, Transform& X_AL) {
+  X_AL = Transform();
+  std::string name = link;
+  while (name != ancestor) {
+    const auto l = model.getLink(name);
+    if (!l || !l->parent_joint || l->parent_joint->type != urdf::Joint::FIXED) return false;
+    X_AL = to_transform(l->parent_joint->parent_to_joint_origin_transform) * X_AL;
+    name = l->parent_joint->parent_link_name;
+  }
+  return true;
+}
+
+}  // namespace
+
+Chain load_urdf_chain(const std::string& urdf_path, const std::string& base_link,
+                      const std::vector<std::string>& joint_names) {
+  std::ifstream file(urdf_path);
+  if (!file) fail(urdf_path, "cannot open the file");
+  std::stringstream text;
+  text << file.rdbuf();
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDF(text.str());
+  } catch (const std::exception& e) {
+    fail(urdf_path, std::string("not a valid URDF: ") + e.what());
+  }
+  if (!model) {
+    fail(urdf_path, "not a valid URDF (malformed XML, or an element urdfdom rejects: its "
+                    "console message above names it)");
+  }
+  if (!model->getLink(base_link)) fail(urdf_path, "base link '" + base_link + "' is not a <link>");
+  if (joint_names.empty()) fail(urdf_path, "no joints requested");
+
+  Chain chain;
+  chain.base_link = base_link;
+  std::string previous_link = base_link;
+  for (const std::string& joint_name : joint_names) {
+    const auto joint = model->getJoint(joint_name);
+    if (!joint) fail(urdf_path, "joint '" + joint_name + "' not found (no <joint name=\"" + joint_name + "\">)");
+    if (joint->type != urdf::Joint::REVOLUTE) {
+      fail(urdf_path, "joint '" + joint_name + "': type must be \"revolute\" (a limited hinge)");
+    }
+    Transform X_PF;  // previous moving link -> this joint's parent link
+    if (!welded_pose(*model, previous_link, joint->parent_link_name, X_PF)) {
+      fail(urdf_path, "joint '" + joint_name + "': chain broken, its <parent link=\"" +
+                          joint->parent_link_name + "\"> is not '" + previous_link +
+                          "' or welded to it by fixed joints");
+    }
+    const urdf::Vector3& a = joint->axis;
+    const double norm = std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
+    if (std::abs(norm - 1.0) > 1e-6) {
+      fail(urdf_path, "joint '" + joint_name + "': <axis xyz> must be a unit vector, its norm is " +
+                          std::to_string(norm));
+    }
+    if (!joint->limits) fail(urdf_path, "joint '" + joint_name + "': <limit> missing");
+    if (!(joint->limits->effort > 0.0)) {
+      fail(urdf_path, "joint '" + joint_name + "': <limit effort> must be > 0 N m");
+    }
+    if (!(joint->limits->lower < joint->limits->upper)) {
+      fail(urdf_path, "joint '" + joint_name + "': <limit lower> must be below upper");
+    }
+
+    ChainJoint cj;
+    cj.name = joint_name;
+    cj.child_link = joint->child_link_name;
+    const Transform X_PJ = X_PF * to_transform(joint->parent_to_joint_origin_transform);
+    cj.origin_xyz_m = {X_PJ.p()[0], X_PJ.p()[1], X_PJ.p()[2]};
+    cj.origin_rpy_rad = to_rpy(X_PJ.R());
+    cj.axis = {a.x, a.y, a.z};
+    cj.lower_rad = joint->limits->lower;
+    cj.upper_rad = joint->limits->upper;
+    cj.effort_nm = joint->limits->effort;
+    cj.velocity_rad_s = joint->limits->velocity;
+    if (joint->dynamics) {
+      cj.damping_nms_per_rad = joint->dynamics->damping;
+      cj.friction_nm = joint->dynamics->friction;
+    }
+
+    const auto child = model->getLink(cj.child_link);
+    if (!child) fail(urdf_path, "joint '" + joint_name + "': <child link> '" + cj.child_link + "' missing");
+    MassSum sum;
+    int deepest = -1;
+    Transform X_tool;
+    lump_fixed_subtree(urdf_path, *child, Transform(), 0, sum, deepest, X_tool);
+    if (!(sum.mass_kg > 0.0)) {
+      fail(urdf_path, "link '" + cj.child_link + "': no <inertial><mass>; a moving link needs mass > 0 kg");
+    }
+    cj.lumped = to_inertial(sum);
+    chain.tool_offset_m = {X_tool.p()[0], X_tool.p()[1], X_tool.p()[2]};
+    chain.joints.push_back(std::move(cj));
+    previous_link = chain.joints.back().child_link;
+  }
+  return chain;
+}
+
+}  // namespace purkinje::sim

@@ -1,0 +1,112 @@
+// Perturbations: payload (conical pendulum), elastic band, push, block.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "purkinje/sim/simbody_arm.hpp"
+#include "test_urdf.hpp"
+
+namespace purkinje::sim {
+namespace {
+
+const JointVector kPose = {0.3, -0.6, -0.4, 1.2, 0.5, 0.9, -0.7, 0.0};
+
+JointCommand position_command(const JointVector& q) {
+  JointCommand c;
+  c.mode = CommandMode::kPosition;
+  c.dof = 7;
+  c.position_rad = q;
+  return c;
+}
+
+// Statics of the rigid pendulum: a horizontal force F at the tip holds it where
+// F L cos q = m g L sin q, i.e. tan q = F / (m g). Rigid joint, damped to settle.
+ArmConfig pendulum(const std::string& file) {
+  ArmConfig c = test::pendulum_config(test::write_urdf(file, test::pendulum_urdf({1.0, 0.5, 2.0, 50.0})));
+  c.sea = {SeaParams{0.0, 0.0, 0.0}};
+  return c;
+}
+
+JointCommand zero_torque() {
+  JointCommand c;
+  c.mode = CommandMode::kTorque;
+  c.dof = 1;
+  return c;
+}
+
+TEST(Perturbation, PushHoldsThePendulumAtTanQEqualsFOverMg) {
+  SimbodyArm arm(pendulum("push.urdf"));
+  arm.begin_trial();
+  // -x force: the tip of a pendulum rotating about +y moves toward -x for q > 0.
+  arm.set_push(Push{{-4.0, 0.0, 0.0}, 0.0, 100.0});
+  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  JointState s;
+  arm.read(s);
+  EXPECT_NEAR(s.position_rad[0], std::atan(4.0 / kGravity_m_s2), 1e-3);
+  // Outside its window the push is gone: the pendulum swings back toward q = 0.
+  arm.set_push(Push{{-4.0, 0.0, 0.0}, 0.0, 0.0});
+  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  arm.read(s);
+  EXPECT_NEAR(s.position_rad[0], 0.0, 1e-3);
+}
+
+TEST(Perturbation, BlockStopsTheTipAndReportsTheBalancingForce) {
+  SimbodyArm arm(pendulum("block.urdf"));
+  JointVector q{};
+  q[0] = 0.5;
+  arm.reset(q);  // held at 0.5 rad until the first write, then it falls onto the wall
+  // Wall at x = -0.1 m facing +x: the tip (x = -L sin q) rests against it near
+  // sin q = 0.2; there the wall's force balances gravity: F cos q = m g sin q.
+  arm.set_block(Block{{-0.1, 0.0, 0.0}, {-1.0, 0.0, 0.0}, 1e5, 200.0});
+  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  JointState s;
+  arm.read(s);
+  const double qs = s.position_rad[0];
+  EXPECT_NEAR(std::sin(qs), 0.2, 1e-3);  // penetration m g sin q / k ~ 2e-5 m
+  EXPECT_NEAR(arm.contact_force_n(), kGravity_m_s2 * std::tan(qs), 1e-3);
+  arm.set_block(std::nullopt);
+  ASSERT_TRUE(arm.write(zero_torque()));
+  EXPECT_EQ(arm.contact_force_n(), 0.0);
+}
+
+TEST(Perturbation, ElasticBandPullsTowardItsAnchor) {
+  SimbodyArm arm(pendulum("band.urdf"));
+  // Zero rest length, anchor 1 m along -x at the bob's rest height: it pulls the bob over.
+  arm.set_elastic_band(ElasticBand{{-1.0, 0.0, -0.5}, 20.0, 0.0});
+  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  JointState s;
+  arm.read(s);
+  // Moment balance about the hinge: tip p = (-L sin q, 0, -L cos q), force k (a - p),
+  // torque_y = (p x F)_y = p_z F_x - p_x F_z = m g L sin q (gravity's restoring moment).
+  const double L = 0.5, k = 20.0, q = s.position_rad[0];
+  const double px = -L * std::sin(q), pz = -L * std::cos(q);
+  const double fx = k * (-1.0 - px), fz = k * (-0.5 - pz);
+  EXPECT_NEAR(pz * fx - px * fz, kGravity_m_s2 * L * std::sin(q), 1e-3);
+  EXPECT_GT(q, 0.1);  // it did pull the pendulum over
+}
+
+TEST(Perturbation, PayloadKeepsTheArmStateAndLoadsTheArm) {
+  SimbodyArm arm(test::baxter_config());
+  arm.reset(kPose);
+  for (int i = 0; i < 50; ++i) ASSERT_TRUE(arm.write(position_command(kPose)));
+  JointState before;
+  arm.read(before);
+  const auto ee_before = arm.end_effector_position_m();
+  arm.set_payload(Payload{0.5, 0.3});
+  JointState after;
+  arm.read(after);
+  EXPECT_EQ(after.stamp_s, before.stamp_s);
+  for (std::size_t j = 0; j < 7; ++j) EXPECT_EQ(after.position_rad[j], before.position_rad[j]);
+  EXPECT_EQ(arm.end_effector_position_m(), ee_before);
+  // Hanging still, the 0.5 kg bob adds its weight 4.9 N to the tool; the position loop
+  // then holds the arm with a heavier S1 torque once it settles.
+  for (int i = 0; i < 1500; ++i) ASSERT_TRUE(arm.write(position_command(kPose)));
+  arm.read(after);
+  for (std::size_t j = 0; j < 7; ++j) EXPECT_NEAR(after.position_rad[j], kPose[j], 0.02);
+  EXPECT_GT(std::abs(after.effort_nm[1] - before.effort_nm[1]), 0.5);
+  arm.set_payload(std::nullopt);
+  ASSERT_TRUE(arm.write(position_command(kPose)));
+}
+
+}  // namespace
+}  // namespace purkinje::sim

@@ -1,0 +1,116 @@
+#include "purkinje/sim/urdf_chain.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_urdf.hpp"
+
+namespace purkinje::sim {
+namespace {
+
+using test::write_urdf;
+
+const std::vector<std::string> kLeftArm = {"left_s0", "left_s1", "left_e0", "left_e1",
+                                           "left_w0", "left_w1", "left_w2"};
+
+TEST(UrdfChain, LoadsBaxterLeftArmWithItsLimits) {
+  const Chain chain = load_urdf_chain(PURKINJE_BAXTER_URDF, "left_arm_mount", kLeftArm);
+  ASSERT_EQ(chain.joints.size(), 7u);
+  // <limit effort> of baxter.urdf, joint by joint.
+  const double effort_nm[] = {50, 100, 50, 50, 15, 15, 15};
+  for (std::size_t j = 0; j < 7; ++j) {
+    EXPECT_EQ(chain.joints[j].name, kLeftArm[j]);
+    EXPECT_DOUBLE_EQ(chain.joints[j].effort_nm, effort_nm[j]);
+    EXPECT_DOUBLE_EQ(chain.joints[j].damping_nms_per_rad, 0.7);
+  }
+  EXPECT_DOUBLE_EQ(chain.joints[1].lower_rad, -2.147);
+  EXPECT_DOUBLE_EQ(chain.joints[1].upper_rad, 1.047);
+  EXPECT_DOUBLE_EQ(chain.joints[1].origin_rpy_rad[0], -1.57079632679);
+}
+
+TEST(UrdfChain, LumpsWeldedLinksIntoTheWrist) {
+  const Chain chain = load_urdf_chain(PURKINJE_BAXTER_URDF, "left_arm_mount", kLeftArm);
+  const Inertial& w = chain.joints.back().lumped;
+  // left_wrist 0.35093 + left_hand 0.19125 + six 0.0001 kg frames (camera, axis, range,
+  // accelerometer, gripper_base, gripper).
+  EXPECT_NEAR(w.mass_kg, 0.35093 + 0.19125 + 6 * 0.0001, 1e-12);
+  // COM: the two real masses' mean; the hand sits 0.11355 m up the wrist's z. The six
+  // 0.1 g frames within 0.14 m move it by at most 6e-4 * 0.14 / 0.54 = 1.6e-4 m.
+  const double m1 = 0.35093, m2 = 0.19125;
+  const double z = (m1 * 0.01855 + m2 * (-0.01532 + 0.11355)) / (m1 + m2);
+  const double x = (m1 * 0.00198 + m2 * 0.01093) / (m1 + m2);
+  EXPECT_NEAR(w.com_m[2], z, 1.6e-4);
+  EXPECT_NEAR(w.com_m[0], x, 1.6e-4);
+  // Tool = left_gripper origin: hand 0.11355 + endpoint 0.025 along the wrist's z.
+  EXPECT_NEAR(chain.tool_offset_m[2], 0.11355 + 0.025, 1e-12);
+  EXPECT_NEAR(chain.tool_offset_m[0], 0.0, 1e-12);
+  // The elbow carries its 0.1 g visual link.
+  EXPECT_NEAR(chain.joints[1].lumped.mass_kg, 3.22698 + 0.0001, 1e-12);
+}
+
+TEST(UrdfChain, PendulumPointMassHasNoCentralInertia) {
+  const std::string path = write_urdf("pendulum_point.urdf", test::pendulum_urdf({}));
+  const Chain chain = load_urdf_chain(path, "world", {"hinge"});
+  EXPECT_DOUBLE_EQ(chain.joints[0].lumped.mass_kg, 1.0);
+  EXPECT_DOUBLE_EQ(chain.joints[0].lumped.com_m[2], -0.5);
+  for (double i : chain.joints[0].lumped.inertia_com_kgm2) EXPECT_NEAR(i, 0.0, 1e-15);
+  EXPECT_DOUBLE_EQ(chain.tool_offset_m[2], -0.5);
+}
+
+// Expects load_urdf_chain to throw a UrdfError whose message names the file and `field`.
+void expect_error(const std::string& path, const std::vector<std::string>& joints,
+                  const std::string& field, const std::string& base = "world") {
+  try {
+    load_urdf_chain(path, base, joints);
+    FAIL() << "no error for " << field;
+  } catch (const UrdfError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(field), std::string::npos) << what;
+  }
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+TEST(UrdfChainErrors, MissingJointIsNamed) {
+  const std::string path = write_urdf("e_missing.urdf", test::pendulum_urdf({}));
+  expect_error(path, {"elbow"}, "joint 'elbow' not found");
+}
+
+TEST(UrdfChainErrors, ZeroMassNamesLinkAndField) {
+  const std::string path =
+      write_urdf("e_mass.urdf", replace(test::pendulum_urdf({}), "<mass value=\"1.000000\"/>", "<mass value=\"0\"/>"));
+  expect_error(path, {"hinge"}, "link 'bob': <inertial><mass value> must be > 0");
+}
+
+TEST(UrdfChainErrors, MalformedXmlNamesTheFile) {
+  const std::string path = write_urdf("e_xml.urdf", replace(test::pendulum_urdf({}), "</robot>", "</robt>"));
+  expect_error(path, {"hinge"}, "not a valid URDF");
+}
+
+TEST(UrdfChainErrors, NonUnitAxis) {
+  const std::string path =
+      write_urdf("e_axis.urdf", replace(test::pendulum_urdf({}), "<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 2 0\"/>"));
+  expect_error(path, {"hinge"}, "<axis xyz> must be a unit vector");
+}
+
+TEST(UrdfChainErrors, JointNotRevolute) {
+  const std::string path = write_urdf("e_type.urdf", test::pendulum_urdf({}));
+  expect_error(path, {"tip_fixed"}, "joint 'tip_fixed': type must be \"revolute\"");
+}
+
+TEST(UrdfChainErrors, BrokenChain) {
+  // left_e0 does not hang from left_s0's child.
+  expect_error(PURKINJE_BAXTER_URDF, {"left_s0", "left_e0"}, "joint 'left_e0': chain broken",
+               "left_arm_mount");
+}
+
+TEST(UrdfChainErrors, MissingFile) {
+  expect_error("/nonexistent/arm.urdf", {"hinge"}, "cannot open");
+}
+
+}  // namespace
+}  // namespace purkinje::sim
