@@ -1,0 +1,39 @@
+# The spiking cerebellum as a static PIC library (tests and benchmarks use it directly),
+# linked into the controller plugin module.
+add_library(purkinje_cerebellum STATIC
+  src/cerebellar_network.cpp
+  src/network_checks.cpp
+  src/granule_classes.cpp
+  src/ltd_history.cpp
+  src/fast_network.cpp
+  src/climbing_fibre_encoder.cpp
+  src/controller_settings.cpp
+  src/cerebellar_controller.cpp
+  src/weights_file.cpp
+)
+target_include_directories(purkinje_cerebellum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(purkinje_cerebellum PUBLIC purkinje::plugin_api)
+set_target_properties(purkinje_cerebellum PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Lets GCC if-convert the granule loop's selects around a division and vectorise it; the
+# network never relies on floating-point traps.
+set_source_files_properties(src/cerebellar_network.cpp src/fast_network.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+add_library(purkinje::cerebellum ALIAS purkinje_cerebellum)
+
+# `purkinje bench cerebellum` (the app links it): the controller alone on the circle task.
+add_library(purkinje_cerebellum_bench STATIC src/cerebellum_bench.cpp)
+target_link_libraries(purkinje_cerebellum_bench PUBLIC purkinje_cerebellum)
+target_compile_definitions(purkinje_cerebellum_bench PRIVATE
+  PURKINJE_TRAJECTORY_DIR="${PROJECT_SOURCE_DIR}/config/trajectories")
+add_executable(bench_cerebellum bench/bench_cerebellum_main.cpp)
+target_link_libraries(bench_cerebellum PRIVATE purkinje_cerebellum_bench)
+
+purkinje_add_controller_plugin(cerebellar src/plugin.cpp)
+target_link_libraries(purkinje_controller_cerebellar PRIVATE purkinje_cerebellum)
+
+if(PURKINJE_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_executable(bench_cerebellar_network bench/bench_cerebellar_network.cpp)
+    target_link_libraries(bench_cerebellar_network PRIVATE purkinje_cerebellum benchmark::benchmark)
+  endif()
+endif()

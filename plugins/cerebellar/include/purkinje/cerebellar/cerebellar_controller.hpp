@@ -1,0 +1,63 @@
+// The cerebellar torque controller (the paper's closed loop): MF and CF encoding of the
+// afferent-delayed state, the spiking network, DCN decoding, the efferent delay, the
+// supervisor brake, and a PD holding the joints the paper does not learn (w2 on).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "purkinje/cerebellar/cerebellum_engine.hpp"
+#include "purkinje/cerebellar/climbing_fibre_encoder.hpp"
+#include "purkinje/cerebellar/controller_settings.hpp"
+#include "purkinje/cerebellar/dcn_decoder.hpp"
+#include "purkinje/cerebellar/joint_delay_line.hpp"
+#include "purkinje/cerebellar/mossy_fibre_encoder.hpp"
+#include "purkinje/controller_interface.hpp"
+
+namespace purkinje::cerebellar {
+
+class CerebellarController final : public Controller {
+ public:
+  const char* name() const noexcept override { return "cerebellar"; }
+  CommandMode claimed_interface() const noexcept override { return CommandMode::kTorque; }
+
+  void configure(const ControllerConfig& config) override;
+  Status activate(const JointState& state, const JointCommand& last_command) noexcept override;
+  Status update(const UpdateInput& input, JointCommand& command) noexcept override;
+  void deactivate() noexcept override {}
+  void cleanup() override;
+  // Writes the learned PF-PC weights (weights_file.hpp); throws WeightsFileError on I/O errors.
+  bool save_state(const std::string& path) const override;
+
+  // Null before configure. The engine of the `engine` parameter; the typed views are null
+  // for the other engine.
+  const CerebellumEngine* network() const noexcept { return network_.get(); }
+  CerebellumEngine* network() noexcept { return network_.get(); }
+  const FastCerebellarNetwork* fast_network() const noexcept;
+  const CerebellarNetwork* reference_network() const noexcept;
+  const CerebellarSettings& settings() const noexcept { return settings_; }
+  // Last step's instructive signal and network torque (before the efferent delay).
+  const JointVector& error() const noexcept { return error_; }
+  const JointVector& network_torque_nm() const noexcept { return network_torque_nm_; }
+
+ private:
+  CerebellarSettings settings_;
+  std::size_t dof_ = 0;
+  JointVector effort_limit_nm_{};
+  std::uint64_t seed_ = 0;
+  std::unique_ptr<CerebellumEngine> network_;
+  MossyFibreEncoder mossy_;
+  ClimbingFibreEncoder climbing_;
+  DcnDecoder decoder_;
+  JointDelayLine afferent_q_, afferent_qdot_;     // what the network senses
+  JointDelayLine cause_q_, cause_qdot_;           // the desired state that caused it
+  JointDelayLine efferent_;                       // torque on its way to the arm
+  std::vector<std::uint32_t> mf_spikes_, cf_spikes_;
+  std::vector<double> decoded_nm_;
+  JointVector error_{};
+  JointVector network_torque_nm_{};
+};
+
+}  // namespace purkinje::cerebellar

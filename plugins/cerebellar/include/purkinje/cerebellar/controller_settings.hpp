@@ -1,0 +1,43 @@
+// Everything the cerebellar controller reads at configure, from a ControllerConfig:
+// parameters with the paper's values as defaults, ranges from the reference envelope.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "purkinje/cerebellar/cerebellum_engine.hpp"
+#include "purkinje/cerebellar/climbing_fibre_encoder.hpp"
+#include "purkinje/cerebellar/mossy_fibre_encoder.hpp"
+#include "purkinje/cerebellar/network_params.hpp"
+#include "purkinje/cerebellar/network_shape.hpp"
+#include "purkinje/controller_interface.hpp"
+
+namespace purkinje::cerebellar {
+
+// The paper drives six joints (s0..w1); joints past these are held by a PD.
+inline constexpr std::size_t kPaperJoints = 6;
+
+struct CerebellarSettings {
+  NetworkShape shape;
+  NetworkParams network;
+  ClimbingFibreParams climbing;
+  std::vector<JointFieldRanges> mf_ranges;
+  std::vector<double> error_kp, error_kv;       // instructive signal gains, per learned joint
+  std::vector<double> dcn_nm_per_spike;         // alpha_j of eq. 7
+  std::size_t dcn_window_steps = 15;
+  std::size_t afferent_delay_steps = 25;
+  std::size_t efferent_delay_steps = 25;
+  std::vector<double> brake_kp, brake_kd;       // supervisor, per learned joint
+  std::vector<double> working_min_rad, working_max_rad;
+  double held_kp = 10.0;
+  double held_kd = 1.0;
+  std::string weights_in;                       // empty: start from the initial weights
+  EngineKind engine = EngineKind::kFast;        // `engine: fast | reference`
+  FastNetworkOptions fast;                      // `ltd_budget_updates` (fast engine only)
+};
+
+// Off-RT. Throws ParameterError naming the parameter (and its file position) on bad input.
+CerebellarSettings read_settings(const ControllerConfig& config);
+
+}  // namespace purkinje::cerebellar

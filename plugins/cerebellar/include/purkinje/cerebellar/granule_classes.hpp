@@ -1,0 +1,107 @@
+// The granule layer computed once per class of identical cells, bit for bit the reference's.
+//
+// GC (a, b, c, d) of a joint integrates g = g_ab + g_cd and f = f_ab f_cd of its fibre pairs
+// (a, b) and (c, d) (cerebellar_network.cpp tabulates these per substep). Two cells with the
+// same pair values (bitwise) and the same state (V, refractory) compute the same result, so
+// the cells are kept in classes of equal state and equal input; each substep costs one
+// update per class, and the pair values come from the reference's own expressions.
+//
+// A class stays valid while the partition of rows (pairs ab) by value and of columns (pairs
+// cd) by value does not split. A split happens when a fibre starts firing (or, rarely, when a
+// rounding coincidence ends): only the cells of rows and columns that left their group are
+// re-keyed, by (state, new groups), so cells that converged to the same state merge. With one
+// active fibre per subgroup a joint's 10^4 cells fall into tens of classes.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "purkinje/cerebellar/lif_neuron.hpp"
+#include "purkinje/cerebellar/network_shape.hpp"
+
+namespace purkinje::cerebellar {
+
+class GranuleClasses {
+ public:
+  GranuleClasses() = default;
+  // Off-RT: sizes every buffer for the worst case (every cell its own class).
+  GranuleClasses(const NetworkShape& shape, const LifStepper& granule, double mf_gc_ns);
+
+  // RT: all cells at rest in one class per joint, fibre traces zero.
+  void reset() noexcept;
+  // RT: a mossy-fibre spike arriving at this substep (before advance()).
+  void receive(std::uint32_t mf) noexcept { trace_ns_[mf] += mf_gc_ns_; }
+  // RT: one substep of every cell; returns the cells firing at its end, ascending.
+  std::span<const std::uint32_t> advance() noexcept;
+
+  float potential_mv(std::uint32_t gc) const noexcept { return v_mv_[cls_[gc]]; }
+  int refractory_left(std::uint32_t gc) const noexcept { return refractory_[cls_[gc]]; }
+  // Live classes now, and cells re-keyed since construction (work done on input changes).
+  std::size_t class_count() const noexcept;
+  std::uint64_t rekeyed_cells() const noexcept { return rekeyed_; }
+
+ private:
+  struct KeySlot {
+    std::uint64_t state = 0, groups = 0;
+    std::uint32_t cls = 0, stamp = 0;
+  };
+  void tabulate_pairs(std::size_t j) noexcept;
+  // Groups the MM pair values of one side of joint j; true when a group split.
+  bool group_side(std::size_t j, const float* g, const float* f, std::uint32_t* group, std::uint32_t* prev_group,
+                  std::uint32_t* first_of_group, std::uint32_t* prev_first, std::uint8_t* moves,
+                  std::size_t& n_groups) noexcept;
+  void rekey_movers(std::size_t j, bool all) noexcept;
+  void rekey(std::size_t j, std::uint32_t cell, std::uint32_t ab, std::uint32_t cd) noexcept;
+  std::uint32_t new_class(std::size_t j, float v, std::int32_t r, std::uint32_t ab, std::uint32_t cd) noexcept;
+  void free_class(std::size_t j, std::uint32_t c) noexcept;
+  void link(std::uint32_t cell, std::uint32_t c) noexcept;
+  void unlink(std::uint32_t cell, std::uint32_t c) noexcept;
+  void update_classes(std::size_t j) noexcept;
+
+  NetworkShape shape_;
+  LifStepper granule_;
+  double mf_gc_ns_ = 0.18;
+  double leak_ = 1.0;
+  std::size_t m_ = 0, mm_ = 0, cells_per_joint_ = 0;
+
+  std::vector<double> trace_ns_;  // one AMPA trace per MF (all MF->GC weights are equal)
+  std::vector<float> g_ab_, f_ab_, g_cd_, f_cd_;  // pair values, joints * MM each
+  // Groups of equal pair values, per joint (local indices), now and one substep ago.
+  std::vector<std::uint32_t> row_group_, prev_row_group_, col_group_, prev_col_group_;
+  std::vector<std::uint32_t> row_first_, prev_row_first_, col_first_, prev_col_first_;
+  std::vector<std::size_t> row_groups_, col_groups_;
+  std::vector<std::uint8_t> row_moves_, col_moves_;
+  std::vector<std::uint64_t> scratch_keys_;
+  struct Candidate {
+    std::uint32_t group = 0, first_row = 0, rows = 0;
+  };
+  static constexpr std::size_t kCandidates = 8;  // new groups tracked per old group
+  std::vector<Candidate> cand_;
+  std::vector<std::size_t> cand_len_;
+  std::vector<std::uint32_t> stay_;
+
+  // Classes (global ids): state, a representative row and column (global pair index),
+  // member count and list head. Cells: class id and a doubly linked member list.
+  std::vector<float> v_mv_;
+  std::vector<std::int32_t> refractory_;
+  std::vector<std::uint32_t> rep_ab_, rep_cd_, count_, live_pos_;
+  std::vector<std::int32_t> head_;
+  std::vector<std::uint32_t> free_;
+  std::size_t free_size_ = 0;
+  std::vector<std::uint32_t> live_;  // per joint, cells_per_joint_ slots
+  std::vector<std::size_t> live_count_, canonical_limit_;
+  std::vector<std::uint32_t> cls_;
+  std::vector<std::int32_t> next_, prev_;
+
+  std::vector<KeySlot> table_;  // open addressing, cleared by stamp
+  std::uint32_t stamp_ = 0;
+  std::size_t table_mask_ = 0;
+
+  std::vector<std::uint32_t> fired_classes_, fired_;
+  std::size_t fired_count_ = 0;
+  std::uint64_t rekeyed_ = 0;
+};
+
+}  // namespace purkinje::cerebellar

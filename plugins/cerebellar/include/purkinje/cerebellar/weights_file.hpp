@@ -1,0 +1,31 @@
+// Learned PF-PC weights on disk. Layout (little-endian): magic "PKJCEREB", u32 version,
+// u32 zero, u64 joints, u64 mf_per_variable, u64 cells_per_side, u64 weight count,
+// float32 weights [gc][pc], then u64 FNV-1a-64 of every byte before it.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+#include "purkinje/cerebellar/network_shape.hpp"
+
+namespace purkinje::cerebellar {
+
+inline constexpr std::uint32_t kWeightsFileVersion = 1;
+
+class WeightsFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::uint64_t fnv1a64(std::span<const std::byte> bytes, std::uint64_t hash = 0xcbf29ce484222325ULL) noexcept;
+
+// Off-RT. Writes `path` (through a temporary file renamed into place); throws WeightsFileError.
+void save_weights(const std::string& path, const NetworkShape& shape, std::span<const float> weights);
+// Off-RT. Fills `weights` from `path`; throws WeightsFileError naming the file and what is
+// wrong (missing, truncated, not a weights file, wrong version, wrong size, bad checksum).
+void load_weights(const std::string& path, const NetworkShape& shape, std::span<float> weights);
+
+}  // namespace purkinje::cerebellar

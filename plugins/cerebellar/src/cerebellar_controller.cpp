@@ -1,0 +1,111 @@
+#include "purkinje/cerebellar/cerebellar_controller.hpp"
+
+#include <algorithm>
+
+#include "purkinje/cerebellar/weights_file.hpp"
+
+namespace purkinje::cerebellar {
+
+void CerebellarController::configure(const ControllerConfig& config) {
+  settings_ = read_settings(config);
+  const CerebellarSettings& s = settings_;
+  dof_ = config.dof;
+  effort_limit_nm_ = config.effort_limit_nm;
+  seed_ = config.seed;
+  network_ = make_engine(s.engine, s.shape, s.network, s.fast);
+  if (!s.weights_in.empty()) load_weights(s.weights_in, s.shape, network_->weights());
+  mossy_ = MossyFibreEncoder(s.shape, s.mf_ranges);
+  climbing_ = ClimbingFibreEncoder(s.shape, s.climbing, config.period_s, seed_);
+  decoder_ = DcnDecoder(s.shape, s.dcn_nm_per_spike, s.dcn_window_steps);
+  afferent_q_ = JointDelayLine(s.afferent_delay_steps);
+  afferent_qdot_ = JointDelayLine(s.afferent_delay_steps);
+  cause_q_ = JointDelayLine(s.afferent_delay_steps + s.efferent_delay_steps);
+  cause_qdot_ = JointDelayLine(s.afferent_delay_steps + s.efferent_delay_steps);
+  efferent_ = JointDelayLine(s.efferent_delay_steps);
+  mf_spikes_.assign(s.shape.joints * NetworkShape::kVariables, 0);
+  cf_spikes_.assign(s.shape.pc_count(), 0);
+  decoded_nm_.assign(s.shape.joints, 0.0);
+}
+
+Status CerebellarController::activate(const JointState& state, const JointCommand& last_command) noexcept {
+  if (!network_) return Status::error("cerebellar: activate before configure");
+  if (state.dof != dof_) return Status::error("cerebellar: state dof differs from the configured dof");
+  // As if the arm had rested here with its desired state equal to its state: no error yet.
+  const JointVector zero{};
+  afferent_q_.fill(state.position_rad);
+  afferent_qdot_.fill(state.velocity_rad_s);
+  cause_q_.fill(state.position_rad);
+  cause_qdot_.fill(zero);
+  // Bumpless: the torques already on their way are the last command's; after a position-mode
+  // controller, the torque the springs carry now (what that controller's motors were applying).
+  efferent_.fill(last_command.mode == CommandMode::kTorque ? last_command.torque_nm : state.effort_nm);
+  network_->reset_activity();
+  decoder_.reset();
+  return Status::ok();
+}
+
+Status CerebellarController::update(const UpdateInput& input, JointCommand& command) noexcept {
+  if (!network_) return Status::error("cerebellar: update before configure");
+  if (input.state == nullptr || input.reference == nullptr) return Status::error("cerebellar: no state or reference");
+  if (input.state->dof != dof_) return Status::error("cerebellar: state dof differs from the configured dof");
+  const JointState& state = *input.state;
+  const JointReference& ref = *input.reference;
+  const CerebellarSettings& s = settings_;
+  const std::size_t n = s.shape.joints;
+
+  const JointVector& q_sensed = afferent_q_.push(state.position_rad);
+  const JointVector& qdot_sensed = afferent_qdot_.push(state.velocity_rad_s);
+  const JointVector& q_cause = cause_q_.push(ref.position_rad);
+  const JointVector& qdot_cause = cause_qdot_.push(ref.velocity_rad_s);
+  for (std::size_t j = 0; j < n; ++j)
+    error_[j] = s.error_kp[j] * (q_cause[j] - q_sensed[j]) + s.error_kv[j] * (qdot_cause[j] - qdot_sensed[j]);
+
+  mossy_.encode(ref.position_rad, q_sensed, ref.velocity_rad_s, qdot_sensed, mf_spikes_);
+  const std::size_t n_cf = climbing_.encode({error_.data(), n}, cf_spikes_);
+  network_->step(mf_spikes_, {cf_spikes_.data(), n_cf});
+  decoder_.update(network_->dcn_spikes(), decoded_nm_);
+  std::copy(decoded_nm_.begin(), decoded_nm_.end(), network_torque_nm_.begin());
+  const JointVector& arriving = efferent_.push(network_torque_nm_);
+
+  command.mode = CommandMode::kTorque;
+  command.dof = dof_;
+  for (std::size_t j = 0; j < dof_; ++j) {
+    const double q = state.position_rad[j], qdot = state.velocity_rad_s[j];
+    double tau = 0.0;
+    if (j < n) {
+      tau = arriving[j];
+      // Supervisor: a brake acting only outside the working range.
+      if (q < s.working_min_rad[j]) tau += s.brake_kp[j] * (s.working_min_rad[j] - q) - s.brake_kd[j] * qdot;
+      if (q > s.working_max_rad[j]) tau += s.brake_kp[j] * (s.working_max_rad[j] - q) - s.brake_kd[j] * qdot;
+    } else {
+      tau = s.held_kp * (ref.position_rad[j] - q) + s.held_kd * (ref.velocity_rad_s[j] - qdot);
+    }
+    command.torque_nm[j] = std::clamp(tau, -effort_limit_nm_[j], effort_limit_nm_[j]);
+  }
+  return Status::ok();
+}
+
+void CerebellarController::cleanup() {
+  network_.reset();
+  mf_spikes_.clear();
+  cf_spikes_.clear();
+  decoded_nm_.clear();
+}
+
+const FastCerebellarNetwork* CerebellarController::fast_network() const noexcept {
+  const auto* e = dynamic_cast<const FastEngine*>(network_.get());
+  return e == nullptr ? nullptr : &e->network();
+}
+
+const CerebellarNetwork* CerebellarController::reference_network() const noexcept {
+  const auto* e = dynamic_cast<const ReferenceEngine*>(network_.get());
+  return e == nullptr ? nullptr : &e->network();
+}
+
+bool CerebellarController::save_state(const std::string& path) const {
+  if (!network_) return false;
+  save_weights(path, settings_.shape, network_->weights());
+  return true;
+}
+
+}  // namespace purkinje::cerebellar

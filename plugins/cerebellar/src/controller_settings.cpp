@@ -1,0 +1,178 @@
+#include "purkinje/cerebellar/controller_settings.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace purkinje::cerebellar {
+namespace {
+
+constexpr double kBig = 1e9;
+
+std::vector<double> first(std::vector<double> v, std::size_t n) {
+  v.resize(n);
+  return v;
+}
+
+[[noreturn]] void fail(const ParameterSet& p, const std::string& key, const std::string& what) {
+  throw ParameterError((p.context().empty() ? "" : p.context() + ".") + key + ": " + what);
+}
+
+// Whole control periods in a delay.
+std::size_t delay_steps(const ParameterSet& p, const std::string& key, double fallback_s, double period_s) {
+  const double delay_s = p.number(key, fallback_s, 0.0, 10.0);
+  const double n = delay_s / period_s;
+  if (std::abs(n - std::round(n)) > 1e-6)
+    fail(p, key, "expected a whole number of control periods (" + std::to_string(period_s) + " s), got " +
+                     std::to_string(delay_s) + " s");
+  return static_cast<std::size_t>(std::lround(n));
+}
+
+LifParams read_cell(const ParameterSet& p, const std::string& prefix, const LifParams& d) {
+  LifParams c;
+  c.c_pf = p.number(prefix + "_c_pf", d.c_pf, 1e-6, kBig);
+  c.gl_ns = p.number(prefix + "_gl_ns", d.gl_ns, 1e-9, kBig);
+  c.el_mv = p.number(prefix + "_el_mv", d.el_mv, -200.0, 100.0);
+  c.vthr_mv = p.number(prefix + "_vthr_mv", d.vthr_mv, -200.0, 100.0);
+  c.e_exc_mv = p.number(prefix + "_e_exc_mv", d.e_exc_mv, -200.0, 100.0);
+  c.e_inh_mv = p.number(prefix + "_e_inh_mv", d.e_inh_mv, -200.0, 100.0);
+  c.tau_ampa_ms = p.number(prefix + "_tau_ampa_ms", d.tau_ampa_ms, 1e-6, kBig);
+  c.tau_nmda_ms = p.number(prefix + "_tau_nmda_ms", d.tau_nmda_ms, 0.0, kBig);
+  c.tau_gaba_ms = p.number(prefix + "_tau_gaba_ms", d.tau_gaba_ms, 0.0, kBig);
+  c.refractory_ms = p.number(prefix + "_refractory_ms", d.refractory_ms, 0.0, kBig);
+  if (!(c.vthr_mv > c.el_mv)) fail(p, prefix + "_vthr_mv", "expected a threshold above the resting potential");
+  return c;
+}
+
+// A range of the envelope; a joint the trajectory does not move gets `min_span` around it.
+FieldRange envelope_range(double lo, double hi, double min_span) {
+  if (hi - lo >= min_span) return {lo, hi};
+  const double mid = 0.5 * (lo + hi);
+  return {mid - 0.5 * min_span, mid + 0.5 * min_span};
+}
+
+std::vector<FieldRange> ranges(const ParameterSet& p, const std::string& key_min, const std::string& key_max,
+                               const std::vector<FieldRange>& fallback) {
+  const std::size_t n = fallback.size();
+  std::vector<double> lo(n), hi(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    lo[j] = fallback[j].min;
+    hi[j] = fallback[j].max;
+  }
+  lo = p.numbers(key_min, n, lo, -kBig, kBig);
+  hi = p.numbers(key_max, n, hi, -kBig, kBig);
+  std::vector<FieldRange> out(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    if (!(lo[j] < hi[j]))
+      fail(p, key_min, "expected " + key_min + "[" + std::to_string(j) + "] < " + key_max + "[" +
+                           std::to_string(j) + "], got " + std::to_string(lo[j]) + " and " + std::to_string(hi[j]));
+    out[j] = {lo[j], hi[j]};
+  }
+  return out;
+}
+
+}  // namespace
+
+CerebellarSettings read_settings(const ControllerConfig& config) {
+  const ParameterSet& p = config.params;
+  CerebellarSettings s;
+  if (config.dof == 0 || config.dof > kMaxJoints)
+    fail(p, "dof", "expected 1.." + std::to_string(kMaxJoints) + " joints, got " + std::to_string(config.dof));
+  if (!(config.period_s > 0.0)) fail(p, "period_s", "expected a control period > 0 s");
+  const std::size_t n = std::min(config.dof, kPaperJoints);
+  for (std::size_t j = 0; j < config.dof; ++j)
+    if (!(config.effort_limit_nm[j] > 0.0))
+      fail(p, "effort_limit_nm", "expected a torque limit > 0 N m for every joint, joint " + std::to_string(j) +
+                                     " has " + std::to_string(config.effort_limit_nm[j]));
+
+  s.shape.joints = n;
+  s.shape.mf_per_variable = static_cast<std::size_t>(p.number("mf_per_variable", 10, 1, 40));
+  s.shape.cells_per_side = static_cast<std::size_t>(p.number("cells_per_side", 50, 1, 1000));
+
+  NetworkParams& net = s.network;
+  const NetworkParams d;
+  net.step_ms = config.period_s * 1e3;
+  net.substep_ms = p.number("substep_s", d.substep_ms * 1e-3, 1e-6, 0.0005) * 1e3;
+  net.synaptic_delay_ms = p.number("synaptic_delay_s", d.synaptic_delay_ms * 1e-3, 1e-6, 1.0) * 1e3;
+  net.granule = read_cell(p, "gc", d.granule);
+  net.purkinje = read_cell(p, "pc", d.purkinje);
+  net.dcn = read_cell(p, "dcn", d.dcn);
+  auto& w = net.weights;
+  w.mf_gc_ns = p.number("w_mf_gc_ns", d.weights.mf_gc_ns, 0.0, kBig);
+  w.mf_dcn_ns = p.number("w_mf_dcn_ns", d.weights.mf_dcn_ns, 0.0, kBig);
+  w.pf_pc_init_ns = p.number("w_pf_pc_init_ns", d.weights.pf_pc_init_ns, 0.0, kBig);
+  w.pf_pc_min_ns = p.number("w_pf_pc_min_ns", d.weights.pf_pc_min_ns, 0.0, kBig);
+  w.pf_pc_max_ns = p.number("w_pf_pc_max_ns", d.weights.pf_pc_max_ns, 0.0, kBig);
+  w.pc_dcn_ns = p.number("w_pc_dcn_ns", d.weights.pc_dcn_ns, 0.0, kBig);
+  w.cf_pc_ns = p.number("w_cf_pc_ns", d.weights.cf_pc_ns, 0.0, kBig);
+  w.cf_dcn_ampa_ns = p.number("w_cf_dcn_ampa_ns", d.weights.cf_dcn_ampa_ns, 0.0, kBig);
+  w.cf_dcn_nmda_ns = p.number("w_cf_dcn_nmda_ns", d.weights.cf_dcn_nmda_ns, 0.0, kBig);
+  if (!(w.pf_pc_min_ns <= w.pf_pc_init_ns && w.pf_pc_init_ns <= w.pf_pc_max_ns))
+    fail(p, "w_pf_pc_init_ns", "expected w_pf_pc_min_ns <= w_pf_pc_init_ns <= w_pf_pc_max_ns");
+  auto& pl = net.plasticity;
+  pl.learning = p.flag("learning", d.plasticity.learning);
+  pl.ltp_ns = p.number("ltp_ns", d.plasticity.ltp_ns, -kBig, kBig);
+  pl.ltd_ns = p.number("ltd_ns", d.plasticity.ltd_ns, -kBig, kBig);
+  pl.ltd_tau_ms = p.number("ltd_tau_s", d.plasticity.ltd_tau_ms * 1e-3, 1e-6, 10.0) * 1e3;
+  pl.ltd_dk_ms = p.number("ltd_dk_s", d.plasticity.ltd_dk_ms * 1e-3, 0.0, 10.0) * 1e3;
+  pl.ltd_window_ms = p.number("ltd_window_s", d.plasticity.ltd_window_ms * 1e-3, 1e-6, 10.0) * 1e3;
+  pl.ltd_history_capacity = static_cast<std::size_t>(
+      p.number("ltd_history_capacity", static_cast<double>(d.plasticity.ltd_history_capacity), 1, 1e8));
+  if (!(pl.ltd_tau_ms > pl.ltd_dk_ms)) fail(p, "ltd_dk_s", "expected ltd_dk_s < ltd_tau_s");
+  if (!(pl.ltd_window_ms > pl.ltd_dk_ms)) fail(p, "ltd_window_s", "expected ltd_window_s > ltd_dk_s");
+
+  auto& cf = s.climbing;
+  cf.rate_min_hz = p.number("cf_rate_min_hz", cf.rate_min_hz, 0.0, 1e3);
+  cf.rate_max_hz = p.number("cf_rate_max_hz", cf.rate_max_hz, cf.rate_min_hz, 1e3);
+  cf.centre_min = p.number("cf_centre_min", cf.centre_min, 1e-12, kBig);
+  cf.centre_max = p.number("cf_centre_max", cf.centre_max, cf.centre_min, kBig);
+  cf.burst_max = static_cast<int>(p.number("cf_burst_max", cf.burst_max, 1, 100));
+
+  s.error_kp = p.numbers("error_kp", n, first({1.5, 2.0, 3.0, 2.0, 3.0, 3.0}, n), 0.0, kBig);
+  s.error_kv = p.numbers("error_kv", n, first({1.5, 1.0, 3.0, 1.0, 3.0, 0.5}, n), 0.0, kBig);
+  s.dcn_nm_per_spike =
+      p.numbers("dcn_torque_nm_per_spike", n, first({0.75, 1.0, 0.375, 0.5, 0.05, 0.05}, n), 0.0, kBig);
+  s.dcn_window_steps = static_cast<std::size_t>(p.number("dcn_window_steps", 15, 1, 1e5));
+  s.afferent_delay_steps = delay_steps(p, "afferent_delay_s", 0.05, config.period_s);
+  s.efferent_delay_steps = delay_steps(p, "efferent_delay_s", 0.05, config.period_s);
+
+  // Receptive fields: the envelope unless the parameters say otherwise; the actual
+  // velocity overshoots the desired one, so its range is widened by a margin each side.
+  const double min_span = p.number("mf_min_span", 0.02, 1e-9, kBig);
+  const ReferenceEnvelope& env = config.envelope;
+  std::vector<FieldRange> env_q(n), env_qdot(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    env_q[j] = envelope_range(env.position_min_rad[j], env.position_max_rad[j], min_span);
+    env_qdot[j] = envelope_range(env.velocity_min_rad_s[j], env.velocity_max_rad_s[j], min_span);
+  }
+  const auto q = ranges(p, "mf_q_min", "mf_q_max", env_q);
+  const auto qdot_des = ranges(p, "mf_qdot_des_min", "mf_qdot_des_max", env_qdot);
+  const double margin = p.number("mf_qdot_act_margin", 0.1, 0.0, 10.0);
+  std::vector<FieldRange> widened(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const double span = qdot_des[j].max - qdot_des[j].min;
+    widened[j] = {qdot_des[j].min - margin * span, qdot_des[j].max + margin * span};
+  }
+  const auto qdot_act = ranges(p, "mf_qdot_act_min", "mf_qdot_act_max", widened);
+  s.mf_ranges.resize(n);
+  for (std::size_t j = 0; j < n; ++j) s.mf_ranges[j] = {q[j], q[j], qdot_des[j], qdot_act[j]};
+
+  s.brake_kp = p.numbers("brake_kp", n, first({20, 20, 20, 20, 3, 3}, n), 0.0, kBig);
+  s.brake_kd = p.numbers("brake_kd", n, first({5, 5, 5, 5, 1, 1}, n), 0.0, kBig);
+  const auto working = ranges(p, "working_min_rad", "working_max_rad", env_q);
+  for (const FieldRange& r : working) {
+    s.working_min_rad.push_back(r.min);
+    s.working_max_rad.push_back(r.max);
+  }
+  s.held_kp = p.number("held_kp", s.held_kp, 0.0, kBig);
+  s.held_kd = p.number("held_kd", s.held_kd, 0.0, kBig);
+  s.weights_in = p.text("weights_in", "");
+  const std::string engine = p.text("engine", "fast");
+  if (engine != "fast" && engine != "reference") fail(p, "engine", "expected fast or reference, got '" + engine + "'");
+  s.engine = engine == "fast" ? EngineKind::kFast : EngineKind::kReference;
+  s.fast.ltd_budget_updates = static_cast<std::uint64_t>(
+      p.number("ltd_budget_updates", static_cast<double>(s.fast.ltd_budget_updates), 0, 1e12));
+  return s;
+}
+
+}  // namespace purkinje::cerebellar

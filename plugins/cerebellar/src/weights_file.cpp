@@ -1,0 +1,101 @@
+#include "purkinje/cerebellar/weights_file.hpp"
+
+#include <bit>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+namespace purkinje::cerebellar {
+namespace {
+
+static_assert(std::endian::native == std::endian::little, "the weights file is little-endian");
+
+constexpr char kMagic[8] = {'P', 'K', 'J', 'C', 'E', 'R', 'E', 'B'};
+
+struct Header {
+  char magic[8];
+  std::uint32_t version;
+  std::uint32_t zero;
+  std::uint64_t joints, mf_per_variable, cells_per_side, weight_count;
+};
+static_assert(sizeof(Header) == 48);
+
+std::span<const std::byte> bytes_of(const void* p, std::size_t n) { return {static_cast<const std::byte*>(p), n}; }
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw WeightsFileError("cerebellar weights file " + path + ": " + what);
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(std::span<const std::byte> bytes, std::uint64_t hash) noexcept {
+  for (std::byte b : bytes) {
+    hash ^= static_cast<std::uint64_t>(b);
+    hash *= 0x100000001b3ULL;
+  }
+  return hash;
+}
+
+void save_weights(const std::string& path, const NetworkShape& shape, std::span<const float> weights) {
+  if (weights.size() != shape.gc_count() * shape.pc_count())
+    fail(path, "weights do not match the network size (" + std::to_string(weights.size()) + " for " +
+                   std::to_string(shape.gc_count()) + " GC x " + std::to_string(shape.pc_count()) + " PC)");
+  Header h{};
+  std::memcpy(h.magic, kMagic, sizeof kMagic);
+  h.version = kWeightsFileVersion;
+  h.joints = shape.joints;
+  h.mf_per_variable = shape.mf_per_variable;
+  h.cells_per_side = shape.cells_per_side;
+  h.weight_count = weights.size();
+  const auto body = bytes_of(weights.data(), weights.size_bytes());
+  const std::uint64_t sum = fnv1a64(body, fnv1a64(bytes_of(&h, sizeof h)));
+
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) fail(path, "cannot open " + tmp + " for writing");
+    out.write(reinterpret_cast<const char*>(&h), sizeof h);
+    out.write(reinterpret_cast<const char*>(body.data()), static_cast<std::streamsize>(body.size()));
+    out.write(reinterpret_cast<const char*>(&sum), sizeof sum);
+    if (!out.flush()) fail(path, "write failed (disk full?)");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) fail(path, "cannot rename " + tmp + ": " + ec.message());
+}
+
+void load_weights(const std::string& path, const NetworkShape& shape, std::span<float> weights) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) fail(path, "cannot open for reading");
+  const auto size = static_cast<std::size_t>(in.tellg());
+  in.seekg(0);
+  Header h{};
+  if (size < sizeof h) fail(path, "truncated: " + std::to_string(size) + " bytes, shorter than the header");
+  in.read(reinterpret_cast<char*>(&h), sizeof h);
+  if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0) fail(path, "not a cerebellar weights file (bad magic)");
+  if (h.version != kWeightsFileVersion)
+    fail(path, "version " + std::to_string(h.version) + ", expected " + std::to_string(kWeightsFileVersion));
+  if (h.joints != shape.joints || h.mf_per_variable != shape.mf_per_variable ||
+      h.cells_per_side != shape.cells_per_side || h.weight_count != weights.size())
+    fail(path, "network size joints=" + std::to_string(h.joints) + " mf_per_variable=" +
+                   std::to_string(h.mf_per_variable) + " cells_per_side=" + std::to_string(h.cells_per_side) +
+                   ", expected joints=" + std::to_string(shape.joints) + " mf_per_variable=" +
+                   std::to_string(shape.mf_per_variable) + " cells_per_side=" + std::to_string(shape.cells_per_side));
+  const std::size_t expected = sizeof h + weights.size_bytes() + sizeof(std::uint64_t);
+  if (size != expected)
+    fail(path, (size < expected ? "truncated: " : "trailing bytes: ") + std::to_string(size) + " bytes, expected " +
+                   std::to_string(expected));
+  // Read into a scratch copy so a corrupt file leaves the present weights untouched.
+  std::vector<float> scratch(weights.size());
+  std::uint64_t stored = 0;
+  in.read(reinterpret_cast<char*>(scratch.data()), static_cast<std::streamsize>(weights.size_bytes()));
+  in.read(reinterpret_cast<char*>(&stored), sizeof stored);
+  if (!in) fail(path, "read failed");
+  const std::uint64_t sum =
+      fnv1a64(bytes_of(scratch.data(), weights.size_bytes()), fnv1a64(bytes_of(&h, sizeof h)));
+  if (sum != stored) fail(path, "bad checksum (file corrupt)");
+  std::memcpy(weights.data(), scratch.data(), weights.size_bytes());
+}
+
+}  // namespace purkinje::cerebellar

@@ -1,0 +1,38 @@
+// A ControllerConfig for a 7-joint arm (Baxter's left arm), the circle task's ranges.
+#pragma once
+
+#include "purkinje/controller_interface.hpp"
+
+namespace purkinje::cerebellar::test {
+
+inline ControllerConfig baxter_config() {
+  ControllerConfig c;
+  c.dof = 7;
+  c.period_s = 0.002;
+  c.seed = 1234;
+  c.joint_names = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
+  // Sheet: q and desired qdot ranges of the circle task; w2 is held.
+  const double q_min[] = {-0.97, -0.48, -0.005, 0.58, -0.066, 0.24, -0.1};
+  const double q_max[] = {-0.55, -0.03, 0.04, 1.80, 0.02, 1.02, 0.1};
+  const double v_min[] = {-0.79, -0.75, -0.055, -1.8, -0.225, -1.1, -0.1};
+  const double v_max[] = {0.53, 0.75, 0.08, 1.81, 0.097, 1.1, 0.1};
+  const double limit[] = {50, 50, 50, 50, 15, 15, 15};  // Baxter's joint torque limits, N m
+  for (std::size_t j = 0; j < 7; ++j) {
+    c.envelope.position_min_rad[j] = q_min[j];
+    c.envelope.position_max_rad[j] = q_max[j];
+    c.envelope.velocity_min_rad_s[j] = v_min[j];
+    c.envelope.velocity_max_rad_s[j] = v_max[j];
+    c.effort_limit_nm[j] = limit[j];
+  }
+  return c;
+}
+
+// A small network for fast closed-loop checks.
+inline ControllerConfig small_config() {
+  ControllerConfig c = baxter_config();
+  c.params.set_numbers("mf_per_variable", {3});
+  c.params.set_numbers("cells_per_side", {5});
+  return c;
+}
+
+}  // namespace purkinje::cerebellar::test

@@ -1,0 +1,174 @@
+// The controller around the network: delays, supervisor, held joints, determinism, files.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+#include "controller_fixture.hpp"
+#include "purkinje/cerebellar/cerebellar_controller.hpp"
+
+namespace {
+
+using namespace purkinje;
+using namespace purkinje::cerebellar;
+using purkinje::cerebellar::test::small_config;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Mid-range state and a desired state moving around it (a 2 s trial).
+struct Arm {
+  JointState state;
+  JointReference ref;
+  explicit Arm(const ControllerConfig& c) {
+    state.dof = ref.dof = c.dof;
+    for (std::size_t j = 0; j < c.dof; ++j)
+      state.position_rad[j] = 0.5 * (c.envelope.position_min_rad[j] + c.envelope.position_max_rad[j]);
+  }
+  void at(const ControllerConfig& c, double t) {
+    for (std::size_t j = 0; j < c.dof; ++j) {
+      const double mid = 0.5 * (c.envelope.position_min_rad[j] + c.envelope.position_max_rad[j]);
+      const double amp = 0.5 * (c.envelope.position_max_rad[j] - c.envelope.position_min_rad[j]);
+      ref.position_rad[j] = mid + amp * std::sin(kPi * t);
+      ref.velocity_rad_s[j] = amp * kPi * std::cos(kPi * t);
+    }
+  }
+};
+
+std::vector<JointVector> run(const ControllerConfig& c, int steps, CerebellarController* keep = nullptr) {
+  CerebellarController local;
+  CerebellarController& ctl = keep ? *keep : local;
+  ctl.configure(c);
+  Arm arm(c);
+  JointCommand cmd;
+  EXPECT_TRUE(ctl.activate(arm.state, cmd).is_ok());
+  std::vector<JointVector> out;
+  for (int n = 0; n < steps; ++n) {
+    arm.at(c, n * 0.002);
+    UpdateInput in{n * 0.002, 0.002, &arm.state, &arm.ref};
+    EXPECT_TRUE(ctl.update(in, cmd).is_ok());
+    EXPECT_EQ(cmd.mode, CommandMode::kTorque);
+    out.push_back(cmd.torque_nm);
+  }
+  return out;
+}
+
+TEST(CerebellarController, ClaimsTheTorqueInterface) {
+  EXPECT_EQ(CerebellarController().claimed_interface(), CommandMode::kTorque);
+}
+
+TEST(CerebellarController, SameSeedSameTorques) {
+  const auto a = run(small_config(), 1000), b = run(small_config(), 1000);
+  EXPECT_EQ(a, b);
+  double energy = 0.0;
+  for (const auto& t : a) energy += std::abs(t[0]) + std::abs(t[1]);
+  EXPECT_GT(energy, 0.0);  // the network does produce torque
+}
+
+TEST(CerebellarController, NetworkTorqueReachesTheArmAfterTheEfferentDelay) {
+  ControllerConfig c = small_config();
+  CerebellarController ctl;
+  const auto torques = run(c, 200, &ctl);
+  // 50 ms = 25 steps of zeros (bumpless from a zero command), inside the working range.
+  for (int n = 0; n < 25; ++n)
+    for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(torques[n][j], 0.0) << n << " " << j;
+  // ...then what the network decoded 25 steps earlier.
+  const auto again = run(c, 200);
+  EXPECT_EQ(torques, again);
+}
+
+TEST(CerebellarController, SupervisorBrakesOnlyOutsideTheWorkingRange) {
+  ControllerConfig c = small_config();
+  CerebellarController ctl;
+  ctl.configure(c);
+  Arm arm(c);
+  arm.state.position_rad[0] = -0.55 + 0.1;  // s0 0.1 rad past its maximum
+  arm.state.velocity_rad_s[0] = 0.2;
+  arm.state.position_rad[4] = -0.066 - 0.05;  // w0 0.05 rad below its minimum
+  arm.ref.position_rad = arm.state.position_rad;
+  JointCommand cmd;
+  ASSERT_TRUE(ctl.activate(arm.state, cmd).is_ok());
+  UpdateInput in{0.0, 0.002, &arm.state, &arm.ref};
+  ASSERT_TRUE(ctl.update(in, cmd).is_ok());
+  // Inside the efferent delay the network adds nothing: the brake alone (kp, kd of the paper).
+  EXPECT_NEAR(cmd.torque_nm[0], 20.0 * -0.1 - 5.0 * 0.2, 1e-12);
+  EXPECT_NEAR(cmd.torque_nm[4], 3.0 * 0.05, 1e-12);
+  EXPECT_EQ(cmd.torque_nm[1], 0.0);
+}
+
+TEST(CerebellarController, HoldsW2WithAPdAndClipsToTheEffortLimit) {
+  ControllerConfig c = small_config();
+  c.params.set_numbers("held_kp", {10.0});
+  c.params.set_numbers("held_kd", {1.0});
+  CerebellarController ctl;
+  ctl.configure(c);
+  Arm arm(c);
+  arm.ref.position_rad = arm.state.position_rad;
+  arm.ref.position_rad[6] = arm.state.position_rad[6] + 0.1;
+  arm.state.velocity_rad_s[6] = 0.5;
+  arm.state.position_rad[1] = -0.03 + 10.0;  // far outside: the brake saturates
+  JointCommand cmd;
+  ASSERT_TRUE(ctl.activate(arm.state, cmd).is_ok());
+  UpdateInput in{0.0, 0.002, &arm.state, &arm.ref};
+  ASSERT_TRUE(ctl.update(in, cmd).is_ok());
+  EXPECT_NEAR(cmd.torque_nm[6], 10.0 * 0.1 - 1.0 * 0.5, 1e-12);
+  EXPECT_EQ(cmd.torque_nm[1], -50.0);
+}
+
+TEST(CerebellarController, LearningOffKeepsTheWeights) {
+  ControllerConfig c = small_config();
+  c.params.set_flag("learning", false);
+  CerebellarController ctl;
+  run(c, 500, &ctl);
+  for (float w : ctl.network()->weights()) ASSERT_EQ(w, 1.6f);
+}
+
+TEST(CerebellarController, SavedWeightsLoadThroughWeightsIn) {
+  const std::string path = (std::filesystem::temp_directory_path() / "cerebellar_controller_weights.bin").string();
+  CerebellarController learner;
+  run(small_config(), 1000, &learner);
+  ASSERT_TRUE(learner.save_state(path));
+  ControllerConfig c = small_config();
+  c.params.set_text("weights_in", path);
+  CerebellarController loaded;
+  loaded.configure(c);
+  const auto a = learner.network()->weights(), b = loaded.network()->weights();
+  EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end()));
+  EXPECT_TRUE(std::any_of(a.begin(), a.end(), [](float w) { return w != 1.6f; }));  // it learned
+  std::filesystem::remove(path);
+}
+
+TEST(CerebellarController, BadParametersNameTheField) {
+  ControllerConfig c = small_config();
+  c.params = ParameterSet("task.yaml");
+  c.params.set_numbers("error_kp", {1, 2, 3}, "task.yaml:7:3");
+  try {
+    CerebellarController().configure(c);
+    FAIL() << "accepted a list of 3 gains for 6 joints";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("task.yaml:7:3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("error_kp"), std::string::npos) << e.what();
+  }
+  ControllerConfig d = small_config();
+  d.params.set_numbers("afferent_delay_s", {0.051});
+  EXPECT_THROW(CerebellarController().configure(d), ParameterError);
+  ControllerConfig e = small_config();
+  e.effort_limit_nm[3] = 0.0;
+  EXPECT_THROW(CerebellarController().configure(e), ParameterError);
+  ControllerConfig f = small_config();
+  f.params.set_text("weights_in", "/nonexistent/weights.bin");
+  EXPECT_THROW(CerebellarController().configure(f), std::runtime_error);
+}
+
+TEST(CerebellarController, ActualVelocityFieldsWidenTheDesiredRangeByTheMargin) {
+  CerebellarController ctl;
+  ctl.configure(small_config());
+  const auto& r = ctl.settings().mf_ranges[0];
+  const double span = 0.53 + 0.79;  // s0 desired qdot range (sheet)
+  EXPECT_NEAR(r[3].min, -0.79 - 0.1 * span, 1e-12);
+  EXPECT_NEAR(r[3].max, 0.53 + 0.1 * span, 1e-12);
+  EXPECT_NEAR(r[0].min, -0.97, 1e-12);
+}
+
+}  // namespace
