@@ -1,0 +1,37 @@
+// Cyclone DDS plumbing shared by both ends of the wire: entity ownership, QoS, matching.
+#pragma once
+
+#include <dds/dds.h>
+
+#include "purkinje/hal/dds_config.hpp"
+
+namespace purkinje::hal::detail {
+
+// Owns a DDS entity; deleting a participant deletes its children.
+class DdsEntity {
+ public:
+  DdsEntity() = default;
+  explicit DdsEntity(dds_entity_t entity) noexcept : entity_(entity) {}
+  ~DdsEntity() { reset(); }
+  DdsEntity(const DdsEntity&) = delete;
+  DdsEntity& operator=(const DdsEntity&) = delete;
+
+  dds_entity_t get() const noexcept { return entity_; }
+  // Deletes the held entity, then holds `entity`.
+  void reset(dds_entity_t entity = 0) noexcept;
+
+ private:
+  dds_entity_t entity_ = 0;
+};
+
+// Throws std::runtime_error "<what>: <Cyclone's message>" when `result` is negative.
+dds_entity_t checked(dds_entity_t result, const char* what);
+
+// Reader and writer QoS from the config; writers are forced to XCDR1, the only data
+// representation rmw_cyclonedds accepts.
+dds_qos_t* make_qos(const DdsQos& qos);
+
+// Polls the matched statuses until the writer and the reader each see a peer.
+bool wait_matched(dds_entity_t writer, dds_entity_t reader, double timeout_s);
+
+}  // namespace purkinje::hal::detail

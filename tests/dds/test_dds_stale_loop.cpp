@@ -1,0 +1,119 @@
+// The loop over the DDS backend when the robot goes quiet: no state yet, then state, then
+// none for stale_after_ticks reads, then state again. The loop holds (the robot sees the
+// hold on the wire) and resumes, and the run never stops.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "dds_fixture.hpp"
+#include "purkinje/control_loop.hpp"
+#include "purkinje/hal/dds_hardware.hpp"
+#include "purkinje/hal/dds_robot_endpoint.hpp"
+
+namespace purkinje::test {
+namespace {
+
+using hal::DdsConfig;
+using hal::DdsHardware;
+using hal::DdsRobotEndpoint;
+
+// 1 N m on every joint; counts activations.
+class OneNm final : public Controller {
+ public:
+  const char* name() const noexcept override { return "one_nm"; }
+  CommandMode claimed_interface() const noexcept override { return CommandMode::kTorque; }
+  void configure(const ControllerConfig&) override {}
+  Status activate(const JointState& state, const JointCommand&) noexcept override {
+    ++activations;
+    activated_at_stamp_s = state.stamp_s;
+    return Status::ok();
+  }
+  Status update(const UpdateInput& in, JointCommand& cmd) noexcept override {
+    cmd.mode = CommandMode::kTorque;
+    cmd.dof = in.state->dof;
+    cmd.torque_nm.fill(0.0);
+    for (std::size_t j = 0; j < cmd.dof; ++j) cmd.torque_nm[j] = 1.0;
+    return Status::ok();
+  }
+  void deactivate() noexcept override { ++deactivations; }
+  void cleanup() override {}
+
+  int activations = 0;
+  int deactivations = 0;
+  double activated_at_stamp_s = -1.0;
+};
+
+// Waits until the robot's latest command carries `mode` (older ones may be superseded).
+bool robot_sees_mode(const DdsRobotEndpoint& robot, std::int32_t mode, hal::ReceivedCommand& out) {
+  return eventually([&] { return robot.latest_command(out) && out.message.mode == mode; });
+}
+
+TEST(DdsStaleLoop, HoldsOnTheWireWhileStateIsStaleAndResumesWhenItReturns) {
+  DdsConfig config = baxter_left_arm(160);
+  config.stale_after_ticks = 3;
+  DdsHardware hardware(config);
+  DdsRobotEndpoint robot(config);
+  ASSERT_TRUE(hardware.wait_for_peer(5.0));
+  ASSERT_TRUE(robot.wait_for_peer(5.0));
+
+  OneNm controller;
+  // Overrun faults off: a loaded CI machine must not hand the controller over mid-test.
+  ControlLoop loop(hardware, {500.0, ClockMode::kWallClock, 0});
+  ASSERT_TRUE(loop.set_controller(&controller));
+
+  // No state yet: the loop holds by sending nothing.
+  ASSERT_TRUE(loop.run_ticks(2));
+  EXPECT_TRUE(loop.state_stale());
+  EXPECT_EQ(controller.activations, 0);
+  hal::ReceivedCommand received;
+  EXPECT_FALSE(robot.latest_command(received));
+
+  robot.publish(joint_state_message(config, 1));
+  ASSERT_TRUE(eventually([&] { return hardware.counters().accepted == 1; }));
+  ASSERT_TRUE(loop.run_ticks(1));
+  EXPECT_FALSE(loop.state_stale());
+  EXPECT_EQ(controller.activations, 1);
+  EXPECT_EQ(controller.activated_at_stamp_s, 1.0);
+  ASSERT_TRUE(robot_sees_mode(robot, hal::baxter_mode::kTorque, received));
+  EXPECT_EQ(received.message.command, std::vector<double>(7, 1.0));
+
+  // Two reads without a fresh sample are tolerated; the third is stale.
+  ASSERT_TRUE(loop.run_ticks(2));
+  EXPECT_FALSE(loop.state_stale());
+  ASSERT_TRUE(loop.run_ticks(1));
+  EXPECT_TRUE(loop.state_stale());
+  EXPECT_EQ(controller.deactivations, 1);
+  // The hold reaches the robot as a position command at the last good position, j + 0.125.
+  ASSERT_TRUE(robot_sees_mode(robot, hal::baxter_mode::kPosition, received));
+  ASSERT_EQ(received.message.command.size(), 7u);
+  for (std::size_t j = 0; j < 7; ++j) EXPECT_EQ(received.message.command[j], static_cast<double>(j) + 0.125) << j;
+  EXPECT_EQ(received.message.names, config.joint_names);
+
+  robot.publish(joint_state_message(config, 2));
+  ASSERT_TRUE(eventually([&] { return hardware.counters().accepted == 2; }));
+  ASSERT_TRUE(loop.run_ticks(1));
+  EXPECT_FALSE(loop.state_stale());
+  EXPECT_EQ(controller.activations, 2);
+  EXPECT_EQ(controller.activated_at_stamp_s, 2.0);  // re-activated from the returned state
+  ASSERT_TRUE(robot_sees_mode(robot, hal::baxter_mode::kTorque, received));
+
+  EXPECT_EQ(loop.ticks_done(), 7u);
+  EXPECT_EQ(loop.stale_ticks(), 3u);
+  std::vector<SwitchEvent> events;
+  SwitchEvent e;
+  while (loop.pop_event(e)) events.push_back(e);
+  ASSERT_EQ(events.size(), 4u);
+  EXPECT_EQ(events[0].kind, SwitchKind::kStaleState);
+  EXPECT_STREQ(events[0].detail, DdsHardware::kNoStateMessage);
+  EXPECT_EQ(events[1].kind, SwitchKind::kStateRestored);
+  EXPECT_EQ(events[1].tick, 2u);
+  EXPECT_EQ(events[2].kind, SwitchKind::kStaleState);
+  EXPECT_EQ(events[2].tick, 5u);
+  EXPECT_STREQ(events[2].detail, DdsHardware::kStaleStateMessage);
+  EXPECT_EQ(events[3].kind, SwitchKind::kStateRestored);
+  EXPECT_EQ(events[3].tick, 6u);
+}
+
+}  // namespace
+}  // namespace purkinje::test
