@@ -1,0 +1,48 @@
+// The desired joint trajectory of a task: the authors' text files, one sample per line.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "purkinje/controller_interface.hpp"
+#include "purkinje/joint_types.hpp"
+
+namespace purkinje::app {
+
+inline constexpr std::size_t kArmDof = 7;
+// Short names in the files' column order (Baxter's left arm).
+inline const std::vector<std::string> kJointShortNames = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
+// The paper's MAE averages s0..w1; w2 is held, not learned.
+inline constexpr std::size_t kMaeJoints = 6;
+
+// Whitespace-separated numbers, exactly `columns` per line; blank lines are skipped.
+// Throws ConfigError naming the file and line on a wrong column count, a non-number,
+// NaN/Inf, or fewer than `min_samples` lines.
+std::vector<JointVector> load_joint_samples(const std::string& path, std::size_t columns, std::size_t min_samples);
+
+struct Trajectory {
+  std::size_t dof = kArmDof;
+  double sample_period_s = 0.002;
+  std::size_t samples_per_segment = 0;
+  std::vector<JointReference> samples;  // segments back to back
+
+  std::size_t segments() const { return samples_per_segment == 0 ? 0 : samples.size() / samples_per_segment; }
+  const JointReference& sample(std::size_t segment, std::size_t index) const {
+    return samples[segment * samples_per_segment + index];
+  }
+};
+
+// Finite differences within each segment (central inside, one-sided at the ends), so a
+// segment boundary (a different reaching movement) never produces a spike.
+std::vector<JointVector> differentiate(const std::vector<JointVector>& x, std::size_t segment_length,
+                                       double period_s, std::size_t dof);
+
+// Velocity file optional (empty path): then velocity by finite differences; acceleration always so.
+Trajectory make_trajectory(const std::string& position_path, const std::string& velocity_path,
+                           double sample_period_s, std::size_t samples_per_segment, std::size_t segments);
+
+// Min/max of desired q and qdot per joint over every sample of the task.
+ReferenceEnvelope reference_envelope(const Trajectory& trajectory);
+
+}  // namespace purkinje::app

@@ -1,0 +1,413 @@
+// `purkinje sim-robot` and `purkinje run --hal dds` as two processes on loopback, and the
+// pieces of the program's DDS side. Every test has its own domain id (180..189) and runs
+// with CYCLONEDDS_URI set to config/dds/cyclonedds-loopback.xml (see CMakeLists.txt).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "child_process.hpp"
+#include "config_error.hpp"
+#include "dds_config_file.hpp"
+#include "program_runner.hpp"
+#include "sim_robot.hpp"
+#include "start_approach.hpp"
+#include "temp_dir.hpp"
+
+namespace {
+
+using purkinje::app::testing::ChildProcess;
+using purkinje::app::testing::joined;
+using purkinje::app::testing::lines_of;
+using purkinje::app::testing::read_text;
+using purkinje::app::testing::TempDir;
+using purkinje::app::testing::trials_column;
+namespace fs = std::filesystem;
+namespace app = purkinje::app;
+namespace hal = purkinje::hal;
+
+const std::string kSource = PURKINJE_SOURCE_DIR;
+const std::string kProgram = PURKINJE_PROGRAM;
+constexpr double kPeriodS = 0.002;  // the circle task's sample period
+
+// The shipped robot.yaml with its own domain. Stale after 250 ticks (0.5 s): a loaded CI
+// machine may stall a process for tens of ms, which must not end a run that should finish.
+std::string dds_config(const TempDir& dir, int domain_id, double wait_for_state_s = 10.0) {
+  std::string text = read_text(kSource + "/config/dds/robot.yaml");
+  auto set = [&text](const std::string& from, const std::string& to) { text.replace(text.find(from), from.size(), to); };
+  set("domain_id: 0", "domain_id: " + std::to_string(domain_id));
+  set("stale_after_ticks: 3", "stale_after_ticks: 250");
+  set("wait_for_state_s: 10.0", "wait_for_state_s: " + std::to_string(wait_for_state_s));
+  return dir.write("robot.yaml", text);
+}
+
+ChildProcess start_robot(const std::string& config, const TempDir& dir) {
+  // --seconds bounds its life should the destructor's signals never arrive.
+  return ChildProcess(kProgram, {"sim-robot", "--config", config, "--seconds", "300", "--realtime"}, kSource,
+                      (dir.path() / "robot.log").string());
+}
+
+std::string run_args(const std::string& config, const fs::path& out, int trials, const std::string& telemetry) {
+  return "run config/tasks/circle.yaml --controller position --trials " + std::to_string(trials) +
+         " --hal dds --dds-config '" + config + "' --realtime --telemetry " + telemetry + " --out '" + out.string() +
+         "'";
+}
+
+// Mean over the trial's samples and s0..w1 of |qdot_des| (the task's velocity file).
+double mean_reference_speed_rad_s() {
+  std::ifstream in(kSource + "/config/trajectories/horizontalCircle_1000samples_2seconds_r12_velocity.txt");
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream row(line);
+    double v = 0.0;
+    for (int j = 0; j < 6 && row >> v; ++j, ++n) sum += std::abs(v);
+  }
+  return sum / static_cast<double>(n);
+}
+
+// The value of `"key": <number>` in summary.json, the first after `section`'s key.
+double json_number(const std::string& json, const std::string& key, const std::string& section = "") {
+  const std::size_t from = section.empty() ? 0 : json.find("\"" + section + "\": ");
+  if (from == std::string::npos) return std::nan("");
+  const std::size_t at = json.find("\"" + key + "\": ", from);
+  if (at == std::string::npos) return std::nan("");
+  return std::stod(json.substr(at + key.size() + 4));
+}
+
+// Two trials of the circle with the position controller, the arm in another process, score
+// as the same two trials in-process. Tolerance: three ticks of the reference speed. Over DDS
+// the arm takes each reference up to one tick late (transport, and the robot's tick phase
+// against the controller's), the state scored is up to one tick old (the same on the way
+// back), plus one tick of wall-clock jitter; a path tracked delta late moves each sample's
+// error by at most |qdot| delta, so the MAE by at most mean |qdot| delta.
+TEST(DdsProgram, CircleOverDdsScoresAsTheInProcessRun) {
+  TempDir dir;
+  const std::string config = dds_config(dir, 180);
+  ChildProcess robot = start_robot(config, dir);
+  ASSERT_TRUE(robot.started());
+
+  const fs::path over_dds = dir.path() / "dds";
+  const auto r = purkinje::app::testing::run_program(run_args(config, over_dds, 2, "none"), dir);
+  ASSERT_EQ(r.exit_code, 0) << joined(r.err_lines) << read_text(dir.path() / "robot.log");
+  const fs::path in_process = dir.path() / "sim";
+  const auto s = purkinje::app::testing::run_program(
+      "run config/tasks/circle.yaml --controller position --trials 2 --telemetry none --out '" + in_process.string() + "'",
+      dir);
+  ASSERT_EQ(s.exit_code, 0) << joined(s.err_lines);
+
+  const std::vector<double> dds_mae = trials_column(over_dds / "trials.csv", "mae_rad");
+  const std::vector<double> sim_mae = trials_column(in_process / "trials.csv", "mae_rad");
+  ASSERT_EQ(dds_mae.size(), 2u);
+  ASSERT_EQ(sim_mae.size(), 2u);
+  const double tolerance_rad = mean_reference_speed_rad_s() * 3.0 * kPeriodS;
+  for (std::size_t t = 0; t < 2; ++t)
+    EXPECT_NEAR(dds_mae[t], sim_mae[t], tolerance_rad) << "trial " << t;
+
+  const std::string summary = read_text(over_dds / "summary.json");
+  EXPECT_NE(summary.find("\"hal\": \"dds\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"clock\": \"wall_clock\""), std::string::npos);
+  EXPECT_NE(summary.find("\"faults\": []"), std::string::npos) << summary;
+  EXPECT_GE(json_number(summary, "commands_published"), 2000.0);  // one per tick of the two trials, at least
+  EXPECT_EQ(json_number(summary, "stale_episodes"), 0.0);
+
+  // SIGTERM ends the robot cleanly, with its account of the commands it took.
+  robot.signal(SIGTERM);
+  const std::optional<int> code = robot.wait_exit(30.0);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << read_text(dir.path() / "robot.log");
+  EXPECT_NE(read_text(dir.path() / "robot.log").find("(0 rejected)"), std::string::npos)
+      << read_text(dir.path() / "robot.log");
+}
+
+// A summary.json fault entry: {"trial": .., "tick": .., "kind": "..", ...}.
+struct Fault {
+  std::string kind, what;
+  std::uint64_t tick = 0;
+};
+
+// totals.faults only (totals.events repeats them beside the switches).
+std::vector<Fault> faults_of(const std::string& full_summary) {
+  std::vector<Fault> out;
+  const std::size_t begin = full_summary.find("\"faults\": [");
+  if (begin == std::string::npos) return out;
+  const std::string summary = full_summary.substr(begin, full_summary.find("\"events\": [", begin) - begin);
+  auto text_after = [&](std::size_t at, const std::string& key) {
+    const std::size_t k = summary.find("\"" + key + "\": \"", at) + key.size() + 5;
+    return summary.substr(k, summary.find('"', k) - k);
+  };
+  for (std::size_t at = summary.find("\"kind\": "); at != std::string::npos; at = summary.find("\"kind\": ", at + 1)) {
+    Fault f;
+    f.kind = text_after(at, "kind");
+    f.what = text_after(at, "what");
+    const std::size_t tick = summary.rfind("\"tick\": ", at);
+    f.tick = std::stoull(summary.substr(tick + 8));
+    out.push_back(f);
+  }
+  return out;
+}
+
+// Telemetry rows by tick: the q_ columns (after tick, time_s, compute_us) as text.
+std::map<std::uint64_t, std::string> positions_by_tick(const std::string& csv, bool complete_lines_only) {
+  std::vector<std::string> rows = lines_of(csv);
+  if (complete_lines_only && !csv.empty() && csv.back() != '\n' && !rows.empty()) rows.pop_back();
+  std::map<std::uint64_t, std::string> out;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    std::istringstream in(rows[i]);
+    std::string cell, q;
+    std::uint64_t tick = 0;
+    for (int c = 0; c < 10 && std::getline(in, cell, ','); ++c) {
+      if (c == 0) tick = std::stoull(cell);
+      if (c >= 3) q += cell + ",";
+    }
+    out[tick] = q;
+  }
+  return out;
+}
+
+// True when the last `n` complete rows hold one state: the loop has read no fresh one for n ticks.
+bool held_for(const fs::path& telemetry, std::size_t n) {
+  if (!fs::exists(telemetry)) return false;
+  const auto rows = positions_by_tick(read_text(telemetry), true);
+  if (rows.size() < n) return false;
+  auto it = rows.rbegin();
+  const std::string last = it->second;
+  for (std::size_t i = 0; i < n; ++i, ++it)
+    if (it->second != last) return false;
+  return true;
+}
+
+// The robot dies (SIGKILL: no DDS goodbye) during trial 1 or later. The controller side keeps
+// the last good state for stale_after_ticks - 1 reads; the next read is stale: the loop
+// suspends the controller and holds. A restarted robot's state resumes control, and the run
+// completes with both events recorded.
+TEST(DdsProgram, KillingTheRobotTriggersStaleStateAndRestartingItResumesControl) {
+  constexpr std::uint64_t kStaleAfterTicks = 250;  // dds_config()'s
+  constexpr int kTrials = 5;
+  TempDir dir;
+  const std::string config = dds_config(dir, 181);
+  std::optional<ChildProcess> robot;
+  robot.emplace(kProgram, std::vector<std::string>{"sim-robot", "--config", config, "--seconds", "300", "--realtime"},
+                kSource, (dir.path() / "robot.log").string());
+  ASSERT_TRUE(robot->started());
+  const fs::path out = dir.path() / "dds";
+  std::vector<std::string> args = {"run", "config/tasks/circle.yaml", "--controller", "position", "--trials",
+                                   std::to_string(kTrials), "--hal", "dds", "--dds-config", config, "--realtime",
+                                   "--telemetry", "all", "--out", out.string()};
+  ChildProcess controller(kProgram, args, kSource, (dir.path() / "run.log").string());
+  ASSERT_TRUE(controller.started());
+
+  // Bounds only decide failure: the approach takes about 4 s, a trial 2 s.
+  auto eventually = [&](auto predicate) {
+    for (int i = 0; i < 1200; ++i) {
+      if (predicate()) return true;
+      if (controller.wait_exit(0.0)) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return false;
+  };
+  ASSERT_TRUE(eventually([&] { return fs::exists(out / "trials.csv") && lines_of(read_text(out / "trials.csv")).size() >= 2; }))
+      << read_text(dir.path() / "run.log") << read_text(dir.path() / "robot.log");
+  robot->signal(SIGKILL);
+  ASSERT_EQ(robot->wait_exit(30.0), std::optional<int>(128 + SIGKILL));
+  ASSERT_TRUE(eventually([&] { return held_for(out / "telemetry.csv", kStaleAfterTicks + 10); }))
+      << "the loop stopped ticking or kept getting fresh state\n" << read_text(dir.path() / "run.log");
+  robot.emplace(kProgram, std::vector<std::string>{"sim-robot", "--config", config, "--seconds", "300", "--realtime"},
+                kSource, (dir.path() / "robot2.log").string());
+
+  const std::optional<int> code = controller.wait_exit(120.0);
+  ASSERT_TRUE(code.has_value()) << "the run never finished";
+  EXPECT_EQ(*code, 0) << read_text(dir.path() / "run.log");
+  const std::string summary = read_text(out / "summary.json");
+  EXPECT_EQ(json_number(summary, "trials", "totals"), static_cast<double>(kTrials)) << summary;
+  EXPECT_EQ(json_number(summary, "stale_episodes"), 1.0) << summary;
+
+  const std::vector<Fault> faults = faults_of(summary);
+  ASSERT_EQ(faults.size(), 2u) << summary;
+  EXPECT_EQ(faults[0].kind, "stale_state");
+  EXPECT_EQ(faults[0].what, "dds hardware: stale state");
+  EXPECT_EQ(faults[1].kind, "state_restored");
+  ASSERT_GT(faults[1].tick, faults[0].tick);
+  // Every tick from the stale one to the restoring one was held.
+  EXPECT_EQ(json_number(summary, "stale_ticks", "totals"), static_cast<double>(faults[1].tick - faults[0].tick));
+
+  // Stale exactly stale_after_ticks ticks after the last fresh state: the ticks before the
+  // stale one saw that state (the arm moves, so fresh states never repeat every position bit
+  // for bit), the tick before them a different one.
+  const auto q = positions_by_tick(read_text(out / "telemetry.csv"), false);
+  const std::uint64_t stale_tick = faults[0].tick;
+  ASSERT_TRUE(q.count(stale_tick - kStaleAfterTicks - 1)) << "telemetry lacks the ticks before the stale one";
+  const std::string last_fresh = q.at(stale_tick - kStaleAfterTicks);
+  for (std::uint64_t t = stale_tick - kStaleAfterTicks; t < stale_tick; ++t) EXPECT_EQ(q.at(t), last_fresh) << "tick " << t;
+  EXPECT_NE(q.at(stale_tick - kStaleAfterTicks - 1), last_fresh);
+
+  // Control resumed: the last trial tracks within the factory controller's score on the real
+  // arm (Table III, 0.077 rad), as an undisturbed run does (test_program.cpp).
+  const std::vector<double> mae = trials_column(out / "trials.csv", "mae_rad");
+  ASSERT_EQ(mae.size(), static_cast<std::size_t>(kTrials));
+  EXPECT_LT(mae.back(), 0.077) << read_text(out / "trials.csv");
+}
+
+TEST(DdsProgram, NoRobotOnTheDomainIsARecordedFault) {
+  TempDir dir;
+  const std::string config = dds_config(dir, 182, 0.5);
+  const fs::path out = dir.path() / "dds";
+  const auto r = purkinje::app::testing::run_program(run_args(config, out, 1, "none"), dir);
+  EXPECT_EQ(r.exit_code, 1);
+  ASSERT_FALSE(r.err_lines.empty());
+  EXPECT_NE(r.err_lines.back().find("no joint state on rt/robot/joint_states (domain 182) within 0.5 s"),
+            std::string::npos)
+      << joined(r.err_lines);
+  const std::string summary = read_text(out / "summary.json");
+  EXPECT_NE(summary.find("\"what\": \"no joint state on"), std::string::npos) << summary;
+  EXPECT_EQ(json_number(summary, "trials", "totals"), 0.0);
+}
+
+TEST(DdsProgram, BadDdsConfigIsOneLineNamingFileLineAndForm) {
+  TempDir dir;
+  std::string text = read_text(kSource + "/config/dds/robot.yaml");
+  text.replace(text.find("stale_after_ticks: 3"), 20, "stale_after_ticks: 0");
+  const std::string config = dir.write("bad.yaml", text);
+  int line = 0;
+  {
+    std::istringstream in(text);
+    std::string l;
+    for (int n = 1; std::getline(in, l); ++n)
+      if (l.rfind("stale_after_ticks: 0", 0) == 0) line = n;
+  }
+  const auto r = purkinje::app::testing::run_program(
+      "run config/tasks/circle.yaml --hal dds --dds-config '" + config + "' --out '" + (dir.path() / "o").string() + "'",
+      dir);
+  EXPECT_EQ(r.exit_code, 2);
+  ASSERT_EQ(r.err_lines.size(), 1u) << joined(r.err_lines);
+  EXPECT_EQ(r.err_lines[0], "purkinje: " + config + ":" + std::to_string(line) +
+                                ":20: stale_after_ticks: expected an integer in [1, 100000], got '0'");
+}
+
+TEST(DdsConfigFile, ShippedConfigIsTheRos2BaxterDefault) {
+  const app::DdsFile f = app::load_dds_file(kSource + "/config/dds/robot.yaml");
+  EXPECT_EQ(f.dds.domain_id, 0u);
+  EXPECT_EQ(f.dds.state_topic, "rt/robot/joint_states");
+  EXPECT_EQ(f.dds.command_topic, "rt/robot/limb/left/joint_command");
+  EXPECT_EQ(f.dds.joint_names.size(), 7u);
+  EXPECT_EQ(f.dds.qos.reliability, hal::DdsQos::Reliability::kReliable);
+  EXPECT_EQ(f.dds.qos.durability, hal::DdsQos::Durability::kVolatile);
+  EXPECT_EQ(f.dds.qos.history_depth, 1);
+  EXPECT_EQ(f.dds.stale_after_ticks, 3u);
+  EXPECT_EQ(f.dds.position_mode_id, 1);  // baxter_core_msgs/JointCommand POSITION_MODE
+  EXPECT_EQ(f.dds.torque_mode_id, 3);    // TORQUE_MODE
+  EXPECT_TRUE(f.cyclonedds_uri.empty()) << "the loopback config applies only when asked for";
+  EXPECT_EQ(f.sim_robot.command_timeout_s, 0.2);
+  EXPECT_FALSE(f.sim_robot.gravity_compensation.has_value());
+}
+
+TEST(DdsConfigFile, CycloneUriIsResolvedAgainstTheFile) {
+  TempDir dir;
+  std::string text = read_text(kSource + "/config/dds/robot.yaml");
+  text += "cyclonedds_uri: cyclonedds-loopback.xml\n";
+  const std::string path = kSource + "/config/dds/robot.yaml";  // the neighbour of the shipped XML
+  const std::string copy = dir.write("robot.yaml", text);
+  EXPECT_THROW(app::load_dds_file(copy), app::ConfigError);  // no such file next to the copy
+  dir.write("cyclonedds-loopback.xml", read_text(kSource + "/config/dds/cyclonedds-loopback.xml"));
+  EXPECT_EQ(app::load_dds_file(copy).cyclonedds_uri, "file://" + (dir.path() / "cyclonedds-loopback.xml").string());
+  EXPECT_TRUE(app::load_dds_file(path).cyclonedds_uri.empty());
+}
+
+hal::DdsConfig left_arm() { return app::load_dds_file(kSource + "/config/dds/robot.yaml").dds; }
+
+TEST(SimRobotCommand, JointsAreMatchedByNameAndModesByTheMap) {
+  const hal::DdsConfig config = left_arm();
+  hal::JointCommandMessage m;
+  m.mode = 3;  // TORQUE_MODE
+  // Reversed, plus a joint of the other arm, which is ignored.
+  for (std::size_t j = config.joint_names.size(); j-- > 0;) {
+    m.names.push_back(config.joint_names[j]);
+    m.command.push_back(static_cast<double>(j) + 0.5);
+  }
+  m.names.push_back("right_s0");
+  m.command.push_back(99.0);
+  const std::optional<purkinje::JointCommand> c = app::to_joint_command(m, config);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->mode, purkinje::CommandMode::kTorque);
+  ASSERT_EQ(c->dof, config.joint_names.size());
+  for (std::size_t j = 0; j < c->dof; ++j) EXPECT_EQ(c->torque_nm[j], static_cast<double>(j) + 0.5);
+
+  m.mode = 1;  // POSITION_MODE
+  ASSERT_TRUE(app::to_joint_command(m, config).has_value());
+  EXPECT_EQ(app::to_joint_command(m, config)->position_rad[0], 0.5);
+}
+
+TEST(SimRobotCommand, WhatTheRobotDoesNotTakeIsRejected) {
+  const hal::DdsConfig config = left_arm();
+  hal::JointCommandMessage good;
+  good.mode = 1;
+  good.names = config.joint_names;
+  good.command.assign(config.joint_names.size(), 0.1);
+  ASSERT_TRUE(app::to_joint_command(good, config).has_value());
+
+  hal::JointCommandMessage m = good;
+  m.mode = 2;  // VELOCITY_MODE: not simulated
+  EXPECT_FALSE(app::to_joint_command(m, config).has_value());
+  m = good;
+  m.mode = 4;  // RAW_POSITION_MODE
+  EXPECT_FALSE(app::to_joint_command(m, config).has_value());
+  m = good;
+  m.names.pop_back();
+  m.command.pop_back();  // a configured joint missing
+  EXPECT_FALSE(app::to_joint_command(m, config).has_value());
+  m = good;
+  m.command.pop_back();  // sizes differ
+  EXPECT_FALSE(app::to_joint_command(m, config).has_value());
+  m = good;
+  m.command[2] = std::nan("");
+  EXPECT_FALSE(app::to_joint_command(m, config).has_value());
+  hal::DdsConfig torque_only = config;
+  torque_only.modes = {purkinje::CommandMode::kTorque};
+  EXPECT_FALSE(app::to_joint_command(good, torque_only).has_value());
+}
+
+// The cosine ramp s(t) = (1 - cos(pi t / T)) / 2 peaks at pi d / (2 T): T keeps it at the limit.
+TEST(StartApproach, RampReachesTheStartWithoutExceedingTheSpeedLimit) {
+  purkinje::JointState from;
+  from.dof = 2;
+  from.position_rad = {0.0, 1.0};
+  const purkinje::JointVector to = {0.5, 0.0};
+  const double max_speed_rad_s = 0.5;
+  const double ramp_s = app::approach_ramp_s(from, to, max_speed_rad_s);
+  EXPECT_DOUBLE_EQ(ramp_s, std::numbers::pi * 1.0 / (2.0 * max_speed_rad_s));
+
+  app::StartApproach approach(to, ramp_s);
+  purkinje::ControllerConfig config;
+  config.dof = 2;
+  approach.configure(config);
+  ASSERT_TRUE(approach.activate(from, {}));
+  purkinje::UpdateInput input;
+  input.period_s = kPeriodS;
+  input.state = &from;
+  purkinje::JointCommand command, previous;
+  ASSERT_TRUE(approach.update(input, previous));
+  EXPECT_EQ(previous.position_rad[1], 1.0);  // starts where the arm is
+  double fastest_rad_s = 0.0;
+  const auto ticks = static_cast<int>(std::ceil(ramp_s / kPeriodS)) + 10;
+  for (int i = 0; i < ticks; ++i) {
+    ASSERT_TRUE(approach.update(input, command));
+    EXPECT_EQ(command.mode, purkinje::CommandMode::kPosition);
+    for (std::size_t j = 0; j < 2; ++j)
+      fastest_rad_s = std::max(fastest_rad_s, std::abs(command.position_rad[j] - previous.position_rad[j]) / kPeriodS);
+    previous = command;
+  }
+  EXPECT_LE(fastest_rad_s, max_speed_rad_s * (1.0 + 1e-9));
+  EXPECT_EQ(command.position_rad[0], 0.5);
+  EXPECT_EQ(command.position_rad[1], 0.0);
+}
+
+}  // namespace

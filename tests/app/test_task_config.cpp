@@ -1,0 +1,256 @@
+#include "task_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "config_error.hpp"
+#include "purkinje/sim/arm_config.hpp"
+#include "temp_dir.hpp"
+#include "trial_order.hpp"
+
+namespace purkinje::app {
+namespace {
+
+using testing::TempDir;
+
+const std::string kTasks = std::string(PURKINJE_SOURCE_DIR) + "/config/tasks/";
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// circle.yaml with absolute paths (so a copy in a temp dir still finds its files) and a
+// line replaced: a user's one-line mistake.
+std::string circle_with(const TempDir& dir, const std::string& from, const std::string& to) {
+  std::string text = read_text(kTasks + "circle.yaml");
+  const auto replace = [&](const std::string& a, const std::string& b) {
+    const auto at = text.find(a);
+    EXPECT_NE(at, std::string::npos) << a;
+    if (at != std::string::npos) text.replace(at, a.size(), b);
+  };
+  for (std::size_t at = text.find(" ../"); at != std::string::npos; at = text.find(" ../", at + 1))
+    text.replace(at + 1, 3, kTasks + "../");
+  replace(from, to);
+  return dir.write("task.yaml", text);
+}
+
+// 1-based line of the first occurrence of `needle` in the file.
+int line_of(const std::string& path, const std::string& needle) {
+  std::ifstream in(path);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n)
+    if (line.find(needle) != std::string::npos) return n;
+  return -1;
+}
+
+std::string load_error(const std::string& path) {
+  try {
+    load_task(path);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TaskConfig, CircleReadsThePapersSetUp) {
+  const TaskConfig task = load_task(kTasks + "circle.yaml");
+  EXPECT_EQ(task.name, "circle");
+  EXPECT_EQ(task.sample_period_s, 0.002);
+  EXPECT_EQ(task.samples_per_trial, 1000u);
+  EXPECT_EQ(task.order, TrialOrder::kSequential);
+  EXPECT_EQ(task.seed, 1234u);
+  EXPECT_EQ(task.aligned_delay_s, 0.05);
+  EXPECT_EQ(task.controller, "cerebellar");
+  EXPECT_EQ(task.arm.joints.size(), 7u);
+  EXPECT_EQ(task.arm.sea.size(), 7u);
+  EXPECT_EQ(task.arm.sea[0].stiffness_nm_per_rad, 843.0);
+  EXPECT_EQ(task.arm.sea[6].stiffness_nm_per_rad, 250.0);
+  // The shipped arm file carries the sim's stable gains (the Gazebo ones are unstable on springs).
+  EXPECT_EQ(task.arm.position_gains[1].p, purkinje::sim::default_position_gains("left_s1").p);
+  EXPECT_EQ(task.arm.position_gains[4].d, purkinje::sim::default_position_gains("left_w0").d);
+  EXPECT_FALSE(task.arm.gravity_compensation_in_torque_mode);
+  EXPECT_TRUE(task.arm.s1_assist.enabled);
+  EXPECT_EQ(task.arm.control_period_s, 0.002);
+}
+
+TEST(TaskConfig, SwitchingDefaultsAreHoldAndLibfrankasTorqueRate) {
+  const TaskConfig task = load_task(kTasks + "circle.yaml");
+  EXPECT_EQ(task.fallback, "hold");
+  EXPECT_TRUE(task.switches.empty());
+  EXPECT_EQ(task.max_torque_rate_nm_s, 1000.0);  // libfranka's kMaxTorqueRate
+  EXPECT_EQ(task.overrun_fault_ticks, 10u);
+  EXPECT_EQ(task.switch_at(0), nullptr);
+}
+
+TEST(TaskConfig, SwitchesFallbackAndLoopSettingsAreRead) {
+  TempDir dir;
+  const std::string path = circle_with(dir, "controller: cerebellar\n",
+                                       "controller: cerebellar\nfallback: position\n"
+                                       "switches:\n  - {trial: 20, controller: position}\n"
+                                       "  - {trial: 30, controller: cerebellar}\n"
+                                       "loop: {max_torque_rate_nm_s: 0, overrun_fault_ticks: 0}\n");
+  const TaskConfig task = load_task(path);
+  EXPECT_EQ(task.fallback, "position");
+  ASSERT_EQ(task.switches.size(), 2u);
+  EXPECT_EQ(task.switch_at(20)->controller, "position");
+  EXPECT_EQ(task.switch_at(30)->controller, "cerebellar");
+  EXPECT_EQ(task.switch_at(25), nullptr);
+  EXPECT_EQ(task.switches[1].origin, path + ":" + std::to_string(line_of(path, "trial: 30")) + ":5");
+  EXPECT_EQ(task.max_torque_rate_nm_s, 0.0);
+  EXPECT_EQ(task.overrun_fault_ticks, 0u);
+}
+
+TEST(TaskConfig, FallbackNoneMeansNoFallback) {
+  TempDir dir;
+  const std::string path = circle_with(dir, "controller: cerebellar\n", "controller: cerebellar\nfallback: none\n");
+  EXPECT_TRUE(load_task(path).fallback.empty());
+}
+
+TEST(TaskConfig, SwitchesOutOfOrderAreAnErrorNamingTheEntry) {
+  TempDir dir;
+  const std::string path = circle_with(dir, "controller: cerebellar\n",
+                                       "controller: cerebellar\nswitches:\n  - {trial: 30, controller: position}\n"
+                                       "  - {trial: 20, controller: cerebellar}\n");
+  const std::string msg = load_error(path);
+  EXPECT_NE(msg.find(path + ":" + std::to_string(line_of(path, "trial: 20")) + ":5: switches[1].trial: expected"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(TaskConfig, NegativeTorqueRateIsAnErrorWithTheRange) {
+  TempDir dir;
+  const std::string path =
+      circle_with(dir, "controller: cerebellar\n", "controller: cerebellar\nloop: {max_torque_rate_nm_s: -1}\n");
+  const std::string msg = load_error(path);
+  EXPECT_NE(msg.find("loop.max_torque_rate_nm_s: expected a number in [0, 1e+06], got '-1'"), std::string::npos) << msg;
+}
+
+TEST(TaskConfig, TargetReachingDrawsItsEightSegmentsFromTheSeed) {
+  const TaskConfig task = load_task(kTasks + "target_reaching.yaml");
+  EXPECT_EQ(task.order, TrialOrder::kRandomSegment);
+  EXPECT_EQ(task.segments, 8u);
+  const auto a = trial_segments(task.order, task.segments, 800, task.seed);
+  EXPECT_EQ(a, trial_segments(task.order, task.segments, 800, task.seed));
+  EXPECT_NE(a, trial_segments(task.order, task.segments, 800, task.seed + 1));
+  std::array<int, 8> count{};
+  for (std::uint32_t s : a) ++count.at(s);
+  // 800 uniform draws over 8: each segment 100 +- 5 sigma (sigma = sqrt(800 * 1/8 * 7/8) = 9.4).
+  for (int c : count) EXPECT_NEAR(c, 100, 47);
+}
+
+TEST(TaskConfig, SequentialOrderCyclesTheSegments) {
+  EXPECT_EQ(trial_segments(TrialOrder::kSequential, 3, 7, 1234), (std::vector<std::uint32_t>{0, 1, 2, 0, 1, 2, 0}));
+}
+
+TEST(TaskConfig, UnknownKeyIsAnErrorWithFileLineAndKey) {
+  TempDir dir;
+  const std::string path = circle_with(dir, "seed: 1234", "sed: 1234");
+  const std::string msg = load_error(path);
+  EXPECT_NE(msg.find(path + ":" + std::to_string(line_of(path, "sed: 1234")) + ":1: sed: unknown key, expected one of"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(TaskConfig, WrongTypeIsAnErrorWithTheExpectedForm) {
+  TempDir dir;
+  const std::string path = circle_with(dir, "samples_per_trial: 1000", "samples_per_trial: many");
+  const std::string msg = load_error(path);
+  EXPECT_NE(msg.find(path + ":" + std::to_string(line_of(path, "many")) +
+                     ":22: trajectory.samples_per_trial: expected an integer in [2, 1000000], got 'many'"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(TaskConfig, OutOfRangeIsAnErrorWithTheRange) {
+  TempDir dir;
+  const std::string path = circle_with(dir, "sample_period_s: 0.002", "sample_period_s: 2");
+  const std::string msg = load_error(path);
+  EXPECT_NE(msg.find(path + ":" + std::to_string(line_of(path, "sample_period_s: 2")) +
+                     ":20: trajectory.sample_period_s: expected a number in [0.0001, 0.1], got '2'"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(TaskConfig, MissingRequiredKeyIsAnError) {
+  TempDir dir;
+  const std::string path = circle_with(dir, "controller: cerebellar\n", "");
+  const std::string msg = load_error(path);
+  EXPECT_NE(msg.find(path + ":"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("controller: expected a string, got nothing (required key missing)"), std::string::npos) << msg;
+}
+
+TEST(TaskConfig, BadTrialOrderListsTheChoices) {
+  TempDir dir;
+  const std::string path = circle_with(dir, "order: sequential", "order: shuffled");
+  const std::string msg = load_error(path);
+  EXPECT_NE(msg.find("trials.order: expected one of sequential, random_segment, got 'shuffled'"), std::string::npos)
+      << msg;
+}
+
+TEST(TaskConfig, PerturbationScheduleByTrial) {
+  TempDir dir;
+  const std::string path = circle_with(
+      dir, "perturbations: []",
+      "perturbations:\n"
+      "  - {type: payload, trials: [2, 3], mass_kg: 0.5, rod_length_m: 0.3}\n"
+      "  - {type: push, trials: [3, 3], force_n: [0, 5, 0], start_s: 0.5, duration_s: 0.2}\n");
+  const TaskConfig task = load_task(path);
+  ASSERT_EQ(task.perturbations.size(), 2u);
+  EXPECT_FALSE(task.perturbations_for(1).payload);
+  ASSERT_TRUE(task.perturbations_for(2).payload);
+  EXPECT_EQ(task.perturbations_for(2).payload->mass_kg, 0.5);
+  EXPECT_FALSE(task.perturbations_for(2).push);
+  ASSERT_TRUE(task.perturbations_for(3).push);
+  EXPECT_EQ(task.perturbations_for(3).push->force_n[1], 5.0);
+  EXPECT_FALSE(task.perturbations_for(4).payload);
+}
+
+TEST(TaskConfig, PerturbationWithAnUnknownParameterIsAnError) {
+  TempDir dir;
+  const std::string path =
+      circle_with(dir, "perturbations: []", "perturbations:\n  - {type: payload, trials: [0, 1], mass: 0.5}\n");
+  const std::string msg = load_error(path);
+  EXPECT_NE(msg.find("perturbations[0].mass: unknown key"), std::string::npos) << msg;
+}
+
+TEST(TaskConfig, ControllerParametersKeepTheirKindAndOrigin) {
+  TempDir dir;
+  const std::string path = circle_with(dir, "  cerebellar: {}",
+                                       "  cerebellar:\n    alpha: [0.75, 1.0]\n    ltp: 0.002\n"
+                                       "    mode: fast\n    plastic: true");
+  const TaskConfig task = load_task(path);
+  const ParameterSet params = task.parameters_for("cerebellar");
+  EXPECT_EQ(params.numbers("alpha", 2, {}, 0.0, 10.0), (std::vector<double>{0.75, 1.0}));
+  EXPECT_EQ(params.number("ltp", 0.0, 0.0, 1.0), 0.002);
+  EXPECT_EQ(params.text("mode", ""), "fast");
+  EXPECT_TRUE(params.flag("plastic", false));
+  EXPECT_TRUE(params.untaken().empty());
+  // A plugin's own range check names the task file's line.
+  const int line = line_of(path, "ltp: 0.002");
+  try {
+    params.number("ltp", 0.0, 0.0, 0.001);
+    FAIL() << "no error";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":" + std::to_string(line) + ":10: controllers.cerebellar.ltp"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(TaskConfig, RelativePathsResolveAgainstTheTaskFolder) {
+  const TaskConfig task = load_task(kTasks + "eight.yaml");
+  EXPECT_EQ(task.position_path,
+            std::filesystem::path(kTasks + "../trajectories/eightTrajectory_1000samples_2seconds_r12_position.txt")
+                .lexically_normal()
+                .string());
+  EXPECT_TRUE(std::filesystem::exists(task.arm.urdf_path));
+}
+
+}  // namespace
+}  // namespace purkinje::app

@@ -1,0 +1,109 @@
+#include "trajectory.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "config_error.hpp"
+#include "temp_dir.hpp"
+
+namespace purkinje::app {
+namespace {
+
+using testing::TempDir;
+
+const std::string kTrajectories = std::string(PURKINJE_SOURCE_DIR) + "/config/trajectories/";
+
+std::string load_error(const std::string& path, std::size_t min_samples = 1) {
+  try {
+    load_joint_samples(path, kArmDof, min_samples);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Trajectory, WrongColumnCountNamesFileAndLine) {
+  TempDir dir;
+  const std::string path = dir.write("t.txt", "1 2 3 4 5 6 7\n1 2 3 4 5 6\n");
+  EXPECT_EQ(load_error(path), path + ":2: expected 7 columns (s0 s1 e0 e1 w0 w1 w2), got 6");
+}
+
+TEST(Trajectory, NonNumberNamesLineAndColumn) {
+  TempDir dir;
+  const std::string path = dir.write("t.txt", "1 2 3 4 5 6 7\n\n1 2 x3 4 5 6 7\n");
+  EXPECT_EQ(load_error(path), path + ":3: column 3: expected a number, got 'x3'");
+}
+
+TEST(Trajectory, NanAndInfinityAreRejected) {
+  TempDir dir;
+  const std::string nan = dir.write("nan.txt", "1 2 3 4 nan 6 7\n");
+  EXPECT_EQ(load_error(nan), nan + ":1: column 5: expected a finite number, got 'nan'");
+  const std::string inf = dir.write("inf.txt", "1 2 3 4 5 6 -inf\n");
+  EXPECT_EQ(load_error(inf), inf + ":1: column 7: expected a finite number, got '-inf'");
+}
+
+TEST(Trajectory, TooFewSamplesNamesTheCounts) {
+  TempDir dir;
+  const std::string path = dir.write("short.txt", "1 2 3 4 5 6 7\n1 2 3 4 5 6 7\n");
+  EXPECT_EQ(load_error(path, 1000), path + ": expected at least 1000 samples (lines), got 2");
+}
+
+TEST(Trajectory, MissingFileIsNamed) {
+  EXPECT_NE(load_error("/nonexistent/traj.txt").find("/nonexistent/traj.txt: cannot open"), std::string::npos);
+}
+
+TEST(Trajectory, FiniteDifferencesOfASineMatchItsDerivative) {
+  // Central differences on sin(w t): gain sin(w T)/(w T), no phase error.
+  const double period_s = 0.002, w = 2.0 * std::numbers::pi / 2.0;  // one cycle per 2 s trial
+  std::vector<JointVector> x(1000);
+  for (std::size_t k = 0; k < x.size(); ++k) x[k][0] = std::sin(w * static_cast<double>(k) * period_s);
+  const auto d = differentiate(x, 1000, period_s, 1);
+  const double gain = std::sin(w * period_s) / (w * period_s);
+  for (std::size_t k = 1; k + 1 < x.size(); ++k)
+    EXPECT_NEAR(d[k][0], gain * w * std::cos(w * static_cast<double>(k) * period_s), 1e-12);
+}
+
+TEST(Trajectory, SegmentBoundariesAreNotDifferentiatedAcross) {
+  std::vector<JointVector> x(4);
+  x[0][0] = 0.0, x[1][0] = 1.0, x[2][0] = 10.0, x[3][0] = 11.0;  // two segments of 2, a jump between
+  const auto d = differentiate(x, 2, 1.0, 1);
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(d[k][0], 1.0) << k;
+}
+
+TEST(Trajectory, CircleLoadsWithVelocitiesAndEnvelope) {
+  const Trajectory t = make_trajectory(kTrajectories + "horizontalCircle_1000samples_2seconds_r12_position.txt",
+                                       kTrajectories + "horizontalCircle_1000samples_2seconds_r12_velocity.txt",
+                                       0.002, 1000, 1);
+  ASSERT_EQ(t.samples.size(), 1000u);
+  EXPECT_EQ(t.segments(), 1u);
+  EXPECT_DOUBLE_EQ(t.sample(0, 0).position_rad[0], -0.76252975);  // the file's first value
+  const ReferenceEnvelope e = reference_envelope(t);
+  // The circle's ranges of the reference sheet (cerebellar-network.md, MF table) contain these.
+  EXPECT_GE(e.position_min_rad[0], -0.97);
+  EXPECT_LE(e.position_max_rad[0], -0.55);
+  EXPECT_GE(e.position_min_rad[3], 0.58);
+  EXPECT_LE(e.position_max_rad[3], 1.80);
+  for (std::size_t j = 0; j < 6; ++j) EXPECT_LT(e.position_min_rad[j], e.position_max_rad[j]) << j;
+}
+
+TEST(Trajectory, VelocityFromPositionsAgreesWithThePublishedVelocity) {
+  const std::string q = kTrajectories + "horizontalCircle_1000samples_2seconds_r12_position.txt";
+  const Trajectory published =
+      make_trajectory(q, kTrajectories + "horizontalCircle_1000samples_2seconds_r12_velocity.txt", 0.002, 1000, 1);
+  const Trajectory derived = make_trajectory(q, "", 0.002, 1000, 1);
+  // e1 swings over ~1.2 rad at up to ~1.8 rad/s; central differences at 2 ms agree to a few %.
+  double max_published = 0.0, max_diff = 0.0;
+  for (std::size_t k = 1; k + 1 < 1000; ++k) {
+    max_published = std::max(max_published, std::abs(published.samples[k].velocity_rad_s[3]));
+    max_diff = std::max(max_diff,
+                        std::abs(published.samples[k].velocity_rad_s[3] - derived.samples[k].velocity_rad_s[3]));
+  }
+  EXPECT_GT(max_published, 1.0);
+  EXPECT_LT(max_diff, 0.05 * max_published);
+}
+
+}  // namespace
+}  // namespace purkinje::app
