@@ -24,16 +24,8 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 
 find_package(Threads REQUIRED)
 
-# Adds a controller plugin: a MODULE library named purkinje_<name> in the plugin dir.
-function(purkinje_add_controller_plugin name)
-  add_library(purkinje_controller_${name} MODULE ${ARGN})
-  target_link_libraries(purkinje_controller_${name} PRIVATE purkinje::plugin_api)
-  set_target_properties(purkinje_controller_${name} PROPERTIES
-    OUTPUT_NAME ${name} PREFIX "libpurkinje_"
-    LIBRARY_OUTPUT_DIRECTORY ${PURKINJE_PLUGIN_OUTPUT_DIR}
-    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-  install(TARGETS purkinje_controller_${name} LIBRARY DESTINATION ${PURKINJE_PLUGIN_INSTALL_DIR})
-endfunction()
+# purkinje_add_controller_plugin(name sources...), shared with the installed SDK.
+include(${PROJECT_SOURCE_DIR}/cmake/PurkinjePlugin.cmake)
 
 add_subdirectory(rt_core)
 add_subdirectory(hal)
@@ -47,3 +39,19 @@ if(PURKINJE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The plugin SDK, so a controller builds out of tree: find_package(purkinje) gives
+# purkinje::plugin_api and purkinje_add_controller_plugin (see examples/pd_gravity). The
+# program installs from app/, the plugins through purkinje_add_controller_plugin.
+include(CMakePackageConfigHelpers)
+set(PURKINJE_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/purkinje)
+install(DIRECTORY rt_core/types/include/ rt_core/plugin_api/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS purkinje_types purkinje_plugin_api EXPORT purkinjeTargets)
+install(EXPORT purkinjeTargets NAMESPACE purkinje:: DESTINATION ${PURKINJE_CMAKE_INSTALL_DIR})
+configure_package_config_file(cmake/purkinjeConfig.cmake.in ${PROJECT_BINARY_DIR}/purkinjeConfig.cmake
+  INSTALL_DESTINATION ${PURKINJE_CMAKE_INSTALL_DIR}
+  PATH_VARS CMAKE_INSTALL_INCLUDEDIR PURKINJE_PLUGIN_INSTALL_DIR)
+# 0.x: a minor release may change the plugin API (the loader checks the ABI number anyway).
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/purkinjeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/purkinjeConfig.cmake ${PROJECT_BINARY_DIR}/purkinjeConfigVersion.cmake
+  cmake/PurkinjePlugin.cmake DESTINATION ${PURKINJE_CMAKE_INSTALL_DIR})
