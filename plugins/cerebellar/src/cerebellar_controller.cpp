@@ -1,10 +1,29 @@
 #include "purkinje/cerebellar/cerebellar_controller.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
 
+#include "purkinje/cerebellar/memory_need.hpp"
 #include "purkinje/cerebellar/weights_file.hpp"
 
 namespace purkinje::cerebellar {
+
+namespace {
+
+// Off-RT, before the network allocates: say what it needs and refuse a machine with less.
+void check_machine_memory(const CerebellarSettings& s) {
+  const MemoryNeed need = network_memory_need(s.shape, s.network.plasticity.ltd_history_capacity);
+  std::fprintf(stderr, "cerebellar: %zu granule x %zu Purkinje cells (%.1f M PF-PC synapses) need about %.0f MB\n",
+               s.shape.gc_count(), s.shape.pc_count(), static_cast<double>(s.shape.gc_count() * s.shape.pc_count()) / 1e6,
+               static_cast<double>(need.total_bytes) / (1024.0 * 1024.0));
+  std::stringstream meminfo;
+  meminfo << std::ifstream("/proc/meminfo").rdbuf();
+  check_memory(need, mem_available_bytes(meminfo.str()));
+}
+
+}  // namespace
 
 void CerebellarController::configure(const ControllerConfig& config) {
   settings_ = read_settings(config);
@@ -12,6 +31,7 @@ void CerebellarController::configure(const ControllerConfig& config) {
   dof_ = config.dof;
   effort_limit_nm_ = config.effort_limit_nm;
   seed_ = config.seed;
+  check_machine_memory(s);
   network_ = make_engine(s.engine, s.shape, s.network, s.fast);
   if (!s.weights_in.empty()) load_weights(s.weights_in, s.shape, network_->weights());
   mossy_ = MossyFibreEncoder(s.shape, s.mf_ranges);
