@@ -30,9 +30,8 @@ include(${PROJECT_SOURCE_DIR}/cmake/PurkinjePlugin.cmake)
 add_subdirectory(rt_core)
 add_subdirectory(hal)
 add_subdirectory(plugins)
-if(PURKINJE_BUILD_SIM)
-  add_subdirectory(sim_simbody)
-endif()
+# Always: its arm configuration types need no Simbody; the Simbody arm only with the sim.
+add_subdirectory(sim_simbody)
 add_subdirectory(app)
 
 if(PURKINJE_BUILD_TESTS)

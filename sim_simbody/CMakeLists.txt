@@ -1,9 +1,18 @@
+# The arm's configuration types (no Simbody): always built, the app reads them without the sim.
+add_library(purkinje_sim_config STATIC src/arm_config.cpp)
+target_include_directories(purkinje_sim_config
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(purkinje_sim_config PUBLIC purkinje::types)
+add_library(purkinje::sim_config ALIAS purkinje_sim_config)
+if(NOT PURKINJE_BUILD_SIM)
+  return()
+endif()
+
 # The Simbody arm: a HAL backend (SimbodyArm) and off-RT rigid-body services (ArmModel).
 find_package(Simbody REQUIRED)
 find_package(urdfdom REQUIRED)
 
 add_library(purkinje_sim_simbody STATIC
-  src/arm_config.cpp
   src/urdf_chain.cpp
   src/simbody_chain.cpp
   src/arm_model.cpp
@@ -15,7 +24,7 @@ target_include_directories(purkinje_sim_simbody
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(purkinje_sim_simbody
-  PUBLIC purkinje::hal_api
+  PUBLIC purkinje::hal_api purkinje::sim_config
   PRIVATE SimTKsimbody urdfdom::urdfdom_model)
 # Simbody 3.7's ID types give "ambiguous operator==" under C++20's reversed comparisons:
 # what includes Simbody builds as C++17 (the public headers are plain and pimpl'd).

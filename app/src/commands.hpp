@@ -10,9 +10,6 @@ namespace purkinje::app {
 // Lists the controller plugins in the search path, with ABI version or why they fail.
 int list_plugins();
 
-// Real-time factor of the simulated arm alone, torque and position mode, median of runs.
-int bench_sim(const std::string& arm_file, double seconds, int runs, bool json);
-
 // State -> command round trip over DDS (hal::measure_round_trip) on the config's domain,
 // on topics of its own (a robot on the domain never sees the bench's numbered states).
 int bench_dds(const std::string& dds_file, std::size_t samples, bool one_process, bool json);
@@ -24,10 +21,6 @@ int bench_cerebellum(double seconds, const std::string& engine, bool json);
 // to the run whose --out folder is DIR and prints its JSON reply. Exit 0 when the reply says
 // "ok":true, 1 when it says false or no run serves DIR, 2 on a malformed request.
 int control_run(const std::string& run_dir, const std::vector<std::string>& words);
-
-// Inverse dynamics of the arm model against torques recorded on the real arm.
-int validate_dynamics(const std::vector<std::string>& files, const std::string& urdf_path, bool assist_spring,
-                      bool json);
 
 // Default files of the source tree (the program is run from its build tree).
 std::string default_arm_file();

@@ -7,7 +7,10 @@
 
 #include "commands.hpp"
 #include "run_command.hpp"
+#ifdef PURKINJE_WITH_SIM
+#include "sim_commands.hpp"
 #include "sim_robot.hpp"
+#endif
 
 int main(int argc, char** argv) {
   using namespace purkinje::app;
@@ -35,29 +38,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--dds-config", run.dds_file, "DDS configuration for --hal dds (config/dds/*.yaml)")
       ->check(CLI::ExistingFile);
 
-  SimRobotOptions robot;
-  robot.dds_file = default_dds_file();
-  robot.arm_file = default_arm_file();
-  CLI::App* robot_cmd = app.add_subcommand(
-      "sim-robot", "Serve the simulated arm over DDS as a robot: JointState out, JointCommand in, wall clock");
-  robot_cmd->add_option("--config", robot.dds_file, "DDS configuration (config/dds/*.yaml)")->check(CLI::ExistingFile);
-  robot_cmd->add_option("--arm", robot.arm_file, "Arm configuration")->check(CLI::ExistingFile);
-  robot_cmd->add_option("--seconds", robot.seconds, "Stop after this long (default: until Ctrl-C / SIGTERM)")
-      ->check(CLI::Range(0.0, 1e6));
-  robot_cmd->add_flag("--realtime", robot.realtime, "SCHED_FIFO and locked memory for the stepping loop");
-
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks");
   bench->require_subcommand(1);
-  CLI::App* bench_sim_cmd = bench->add_subcommand("sim", "Real-time factor of the simulated arm alone");
-  double bench_seconds = 2.0;
-  int bench_runs = 3;
   bool bench_json = false;
-  std::string bench_arm = default_arm_file();
-  bench_sim_cmd->add_option("--seconds", bench_seconds, "Simulated seconds per run")->check(CLI::Range(0.01, 3600.0));
-  bench_sim_cmd->add_option("--runs", bench_runs, "Runs per mode (the median is reported)")->check(CLI::Range(1, 99));
-  bench_sim_cmd->add_option("--arm", bench_arm, "Arm configuration")->check(CLI::ExistingFile);
-  bench_sim_cmd->add_flag("--json", bench_json, "Print JSON");
-
   CLI::App* bench_dds_cmd = bench->add_subcommand("dds", "State -> command round trip over DDS (p50/p99/max)");
   std::size_t dds_samples = 2000;
   bool dds_one_process = false;
@@ -84,6 +67,28 @@ int main(int argc, char** argv) {
   ctl->add_option("--run", ctl_run, "The run's --out folder (it holds control.sock)")->required();
   ctl->add_option("request", ctl_words, "status | stop | switch NAME | load PATH")->required();
 
+  // Without the simulator these sub-commands are not registered (PURKINJE_BUILD_SIM=OFF).
+#ifdef PURKINJE_WITH_SIM
+  SimRobotOptions robot;
+  robot.dds_file = default_dds_file();
+  robot.arm_file = default_arm_file();
+  CLI::App* robot_cmd = app.add_subcommand(
+      "sim-robot", "Serve the simulated arm over DDS as a robot: JointState out, JointCommand in, wall clock");
+  robot_cmd->add_option("--config", robot.dds_file, "DDS configuration (config/dds/*.yaml)")->check(CLI::ExistingFile);
+  robot_cmd->add_option("--arm", robot.arm_file, "Arm configuration")->check(CLI::ExistingFile);
+  robot_cmd->add_option("--seconds", robot.seconds, "Stop after this long (default: until Ctrl-C / SIGTERM)")
+      ->check(CLI::Range(0.0, 1e6));
+  robot_cmd->add_flag("--realtime", robot.realtime, "SCHED_FIFO and locked memory for the stepping loop");
+
+  CLI::App* bench_sim_cmd = bench->add_subcommand("sim", "Real-time factor of the simulated arm alone");
+  double bench_seconds = 2.0;
+  int bench_runs = 3;
+  std::string bench_arm = default_arm_file();
+  bench_sim_cmd->add_option("--seconds", bench_seconds, "Simulated seconds per run")->check(CLI::Range(0.01, 3600.0));
+  bench_sim_cmd->add_option("--runs", bench_runs, "Runs per mode (the median is reported)")->check(CLI::Range(1, 99));
+  bench_sim_cmd->add_option("--arm", bench_arm, "Arm configuration")->check(CLI::ExistingFile);
+  bench_sim_cmd->add_flag("--json", bench_json, "Print JSON");
+
   std::vector<std::string> recordings;
   bool validate_json = false, no_assist_spring = false;
   std::string urdf = default_urdf_file();
@@ -93,6 +98,7 @@ int main(int argc, char** argv) {
   validate->add_flag("--json", validate_json, "Print JSON");
   validate->add_flag("--no-assist-spring", no_assist_spring, "Leave out the S1 assist spring");
   validate->add_option("--urdf", urdf, "URDF of the arm")->check(CLI::ExistingFile);
+#endif
 
   try {
     app.parse(argc, argv);
@@ -117,11 +123,13 @@ int main(int argc, char** argv) {
                                           : TelemetryMode::kFirstLast;
     return run_task(run);
   }
-  if (robot_cmd->parsed()) return sim_robot(robot);
   if (bench_dds_cmd->parsed()) return bench_dds(bench_dds_file, dds_samples, dds_one_process, bench_json);
-  if (bench_sim_cmd->parsed()) return bench_sim(bench_arm, bench_seconds, bench_runs, bench_json);
   if (bench_cerebellum_cmd->parsed()) return bench_cerebellum(cerebellum_seconds, cerebellum_engine, bench_json);
   if (ctl->parsed()) return control_run(ctl_run, ctl_words);
+#ifdef PURKINJE_WITH_SIM
+  if (robot_cmd->parsed()) return sim_robot(robot);
+  if (bench_sim_cmd->parsed()) return bench_sim(bench_arm, bench_seconds, bench_runs, bench_json);
   if (validate->parsed()) return validate_dynamics(recordings, urdf, !no_assist_spring, validate_json);
+#endif
   return 2;
 }

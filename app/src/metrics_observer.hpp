@@ -6,7 +6,7 @@
 #pragma once
 
 #include "purkinje/control_loop.hpp"
-#include "purkinje/sim/simbody_arm.hpp"
+#include "in_process_arm.hpp"
 #include "trial_metrics.hpp"
 
 namespace purkinje::app {
@@ -14,7 +14,7 @@ namespace purkinje::app {
 class MetricsObserver final : public TickObserver {
  public:
   // `arm` null: the arm is not in this process.
-  MetricsObserver(TrialMetrics& metrics, const sim::SimbodyArm* arm) : metrics_(metrics), arm_(arm) {}
+  MetricsObserver(TrialMetrics& metrics, const InProcessArm* arm) : metrics_(metrics), arm_(arm) {}
 
   void on_tick(const TickRecord& r) noexcept override {
     if (r.state_stale) {
@@ -29,7 +29,7 @@ class MetricsObserver final : public TickObserver {
 
  private:
   TrialMetrics& metrics_;
-  const sim::SimbodyArm* arm_;
+  const InProcessArm* arm_;
 };
 
 }  // namespace purkinje::app

@@ -21,14 +21,18 @@ void write_trace_data(const std::string& path, const TrialTrace& t, const Forwar
   std::ofstream out(path);
   out << "# time_s";
   for (std::size_t j = 0; j < kPlottedJoints; ++j) out << " des_" << j << " act_" << j;
-  out << " ee_des_x ee_des_y ee_des_z ee_act_x ee_act_y ee_act_z\n";
+  if (fk) out << " ee_des_x ee_des_y ee_des_z ee_act_x ee_act_y ee_act_z";
+  out << '\n';
   out.precision(9);
   for (std::size_t k = 0; k < t.time_s.size(); ++k) {
     out << t.time_s[k];
     for (std::size_t j = 0; j < kPlottedJoints; ++j) out << ' ' << t.desired_rad[k][j] << ' ' << t.actual_rad[k][j];
-    const auto d = fk(t.desired_rad[k]);
-    const auto a = fk(t.actual_rad[k]);
-    out << ' ' << d[0] << ' ' << d[1] << ' ' << d[2] << ' ' << a[0] << ' ' << a[1] << ' ' << a[2] << '\n';
+    if (fk) {
+      const auto d = fk(t.desired_rad[k]);
+      const auto a = fk(t.actual_rad[k]);
+      out << ' ' << d[0] << ' ' << d[1] << ' ' << d[2] << ' ' << a[0] << ' ' << a[1] << ' ' << a[2];
+    }
+    out << '\n';
   }
 }
 
@@ -142,6 +146,12 @@ std::vector<std::string> make_plots(const std::string& out_dir, const std::strin
     write_trace_data(last_data, *last, fk);
     g << joints_plot((dir / "joints_first.png").string(), first_data, *first, joint_names)
       << joints_plot((dir / "joints_last.png").string(), last_data, *last, joint_names);
+    pngs.push_back((dir / "joints_first.png").string());
+    pngs.push_back((dir / "joints_last.png").string());
+  }
+  if (first != nullptr && fk) {
+    const std::string first_data = (dir / "plot_first_trial.dat").string();
+    const std::string last_data = (dir / "plot_last_trial.dat").string();
     const std::size_t ee = 1 + 2 * kPlottedJoints;  // column of ee_des_x
     g << "set terminal pngcairo size 900,900 noenhanced\n"
       << "set output " << quoted((dir / "ee_path.png").string()) << "\n"
@@ -154,7 +164,7 @@ std::vector<std::string> make_plots(const std::string& out_dir, const std::strin
       << "title 'actual (trial " << first->trial << ")', "
       << quoted(last_data) << " using " << ee + 4 << ":" << ee + 5 << " with lines lc 'blue' "
       << "title 'actual (trial " << last->trial << ")'\n";
-    for (const char* name : {"joints_first.png", "joints_last.png", "ee_path.png"}) pngs.push_back((dir / name).string());
+    pngs.push_back((dir / "ee_path.png").string());
   }
 
   const std::string script = (dir / "plots.gp").string();

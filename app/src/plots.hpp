@@ -31,7 +31,7 @@ bool gnuplot_available();
 using ForwardKinematics = std::function<std::array<double, 3>(const JointVector&)>;
 
 // Writes mae.png and, given traces (first, last), joints_first.png, joints_last.png and
-// ee_path.png, plus the data and the script beside them. Returns the PNGs written;
+// ee_path.png (only given fk), plus the data and the script beside them. Returns the PNGs written;
 // failures are reported in `warning` (empty when all went well).
 std::vector<std::string> make_plots(const std::string& out_dir, const std::string& trials_csv,
                                     const std::vector<TrialTrace>& traces, const ForwardKinematics& fk,

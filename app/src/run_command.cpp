@@ -15,6 +15,7 @@
 #include "config_error.hpp"
 #include "controller_factory.hpp"
 #include "dds_config_file.hpp"
+#include "in_process_arm.hpp"
 #include "metrics_observer.hpp"
 #include "plots.hpp"
 #include "progress.hpp"
@@ -24,8 +25,6 @@
 #include "purkinje/hal/dds_hardware.hpp"
 #include "purkinje/plugin_loader.hpp"
 #include "purkinje/rt_setup.hpp"
-#include "purkinje/sim/simbody_arm.hpp"
-#include "purkinje/sim/urdf_chain.hpp"
 #include "purkinje/telemetry_logger.hpp"
 #include "run_events.hpp"
 #include "run_summary.hpp"
@@ -107,20 +106,6 @@ std::string format_seconds(double s) {
 int fail(int code, const std::string& message) {
   std::fprintf(stderr, "purkinje: %s\n", message.c_str());
   return code;
-}
-
-void set_perturbations(sim::SimbodyArm& arm, const TrialPerturbations& now, const TrialPerturbations* before) {
-  // A payload rebuilds the Simbody system: only touch it when the schedule changes it.
-  const auto same_payload = [&] {
-    if (before == nullptr) return !now.payload;
-    if (before->payload.has_value() != now.payload.has_value()) return false;
-    return !now.payload || (before->payload->mass_kg == now.payload->mass_kg &&
-                            before->payload->rod_length_m == now.payload->rod_length_m);
-  };
-  if (!same_payload()) arm.set_payload(now.payload);
-  arm.set_elastic_band(now.elastic_band);
-  arm.set_push(now.push);
-  arm.set_block(now.block);
 }
 
 // The controllers a task names (its controller, fallback and scheduled switches), loaded,
@@ -234,9 +219,9 @@ int run_task(const RunOptions& options) {
 
   const bool over_dds = options.hal == "dds";
   DdsFile dds_file;
-  std::unique_ptr<sim::SimbodyArm> arm;        // the arm in this process (hal sim)
+  std::unique_ptr<InProcessArm> arm;           // the arm in this process (hal sim)
   std::unique_ptr<hal::DdsHardware> dds;       // or a robot over DDS
-  std::optional<sim::ArmModel> dds_model;      // the arm's kinematics for the plots, over DDS
+  ForwardKinematics fk;                        // the arm's kinematics for the plots
   std::string cyclonedds_uri;
   if (over_dds) {
     try {
@@ -253,8 +238,7 @@ int run_task(const RunOptions& options) {
                                    " joints (the trajectory's columns), got " +
                                    std::to_string(dds_file.dds.joint_names.size()));
     try {
-      dds_model.emplace(sim::load_urdf_chain(task.arm.urdf_path, task.arm.base_link, task.arm.joints),
-                        task.arm.s1_assist);
+      fk = make_forward_kinematics(task.arm);
     } catch (const std::exception& e) {
       return fail(kExitConfig, task.arm_file + ": " + e.what());
     }
@@ -275,17 +259,19 @@ int run_task(const RunOptions& options) {
     }
   } else {
     try {
-      arm = std::make_unique<sim::SimbodyArm>(task.arm);
+      arm = make_in_process_arm(task.arm);
+    } catch (const NoSimulatorError& e) {
+      return fail(kExitConfig, e.what());
     } catch (const std::exception& e) {
       return fail(kExitConfig, task.arm_file + ": " + e.what());
     }
-    if (arm->dof() != trajectory.dof)
+    if (arm->hardware().dof() != trajectory.dof)
       return fail(kExitConfig, task.arm_file + ": joints: expected " + std::to_string(trajectory.dof) +
-                                   " joints (the trajectory's columns), got " + std::to_string(arm->dof()));
+                                   " joints (the trajectory's columns), got " + std::to_string(arm->hardware().dof()));
     arm->reset(start.position_rad);
   }
-  HardwareInterface& hardware = over_dds ? static_cast<HardwareInterface&>(*dds) : *arm;
-  const sim::ArmModel& model = over_dds ? *dds_model : arm->model();
+  HardwareInterface& hardware = over_dds ? static_cast<HardwareInterface&>(*dds) : arm->hardware();
+  if (arm) fk = [&arm](const JointVector& q) { return arm->end_effector_position_m(q); };
 
   ControllerConfig config;
   config.dof = hardware.dof();
@@ -363,6 +349,7 @@ int run_task(const RunOptions& options) {
     rt_options.enabled = options.realtime;
     const RtReport rt = apply_rt_options(rt_options);
     for (const std::string& w : rt.warnings) std::fprintf(stderr, "purkinje: warning: %s\n", w.c_str());
+    if (options.realtime) std::fprintf(stderr, "purkinje: %s", format_rt_report(rt_options, rt).c_str());
 
     InterruptGuard interrupt_guard(loop);
     std::unique_ptr<ControlChannel> channel = open_control_channel(manager, out_dir);
@@ -424,9 +411,8 @@ int run_task(const RunOptions& options) {
       }
       if (arm) {
         const TrialPerturbations now = task.perturbations_for(trial);
-        set_perturbations(*arm, now, trial == 0 ? nullptr : &previous);
+        arm->begin_trial(now, trial == 0 ? nullptr : &previous);
         previous = now;
-        arm->begin_trial();
       }
       reference.begin_trial(trial, loop.ticks_done());
       metrics.begin_trial();
@@ -495,7 +481,7 @@ int run_task(const RunOptions& options) {
         }
         std::string warning;
         make_plots(fs::absolute(out_dir).string(), fs::absolute(fs::path(out_dir) / "trials.csv").string(), traces,
-                   [&model](const JointVector& q) { return model.end_effector_position_m(q); }, short_names, warning);
+                   fk, short_names, warning);
         if (!warning.empty()) std::fprintf(stderr, "purkinje: warning: %s\n", warning.c_str());
       }
     }

@@ -151,6 +151,14 @@ std::string summary_json(const TaskConfig& task, const std::string& controller, 
   j.field("sched_fifo", rt.fifo_granted).field("memory_locked", rt.memory_locked);
   j.key("rt_warnings").begin_array();
   for (const std::string& w : rt.warnings) j.value(w);
+  j.end_array();
+  // What --realtime got, and never a claim of real time the machine did not give.
+  j.field("real_time", rt.real_time).field("sched_fifo_priority", rt.priority).field("cpu_pinned", rt.affinity_set);
+  j.field("preempt_rt", rt.environment.preempt_rt).field("kernel_version", rt.environment.kernel_version);
+  j.key("not_real_time_because").begin_array();
+  for (const std::string& w : rt.not_real_time_because) j.value(w);
+  j.end_array().key("cpu_governors").begin_array();
+  for (const std::string& g : rt.environment.governors) j.value(g);
   j.end_array().end_object();
 
   if (totals.hal == "dds") {

@@ -7,6 +7,8 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace purkinje {
@@ -20,7 +22,70 @@ void prefault_stack() {
   asm volatile("" : : "r"(stack) : "memory");  // keeps the writes
 }
 
+// The file's first line, "" when it cannot be read.
+std::string first_line(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
 }  // namespace
+
+RtEnvironment read_rt_environment(const std::string& root) {
+  namespace fs = std::filesystem;
+  const fs::path r(root);
+  RtEnvironment env;
+  env.kernel_version = first_line(r / "proc/sys/kernel/version");
+  env.sys_realtime = first_line(r / "sys/kernel/realtime") == "1";
+  env.preempt_rt = env.sys_realtime || env.kernel_version.find("PREEMPT_RT") != std::string::npos;
+  for (int cpu = 0;; ++cpu) {
+    const fs::path dir = r / "sys/devices/system/cpu" / ("cpu" + std::to_string(cpu));
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) break;
+    env.governors.push_back(first_line(dir / "cpufreq/scaling_governor"));
+  }
+  return env;
+}
+
+void judge_real_time(const RtOptions& options, RtReport& report) {
+  std::vector<std::string>& why = report.not_real_time_because;
+  why.clear();
+  if (!options.enabled) why.push_back("--realtime not asked for");
+  if (!report.environment.preempt_rt) why.push_back("not a PREEMPT_RT kernel");
+  if (options.enabled && !report.fifo_granted) why.push_back("SCHED_FIFO refused");
+  if (options.enabled && !report.memory_locked) why.push_back("memory not locked");
+  report.real_time = why.empty();
+}
+
+std::string format_rt_report(const RtOptions& options, const RtReport& report) {
+  const RtEnvironment& env = report.environment;
+  std::string s = "real time: ";
+  if (report.real_time) {
+    s += "YES";
+  } else {
+    s += "NO (";
+    for (std::size_t i = 0; i < report.not_real_time_because.size(); ++i)
+      s += (i > 0 ? "; " : "") + report.not_real_time_because[i];
+    s += ")";
+  }
+  s += "\n  kernel: " + (env.kernel_version.empty() ? std::string("unknown") : env.kernel_version);
+  s += std::string("\n  PREEMPT_RT: ") + (env.preempt_rt ? "yes" : "no") +
+       ", /sys/kernel/realtime: " + (env.sys_realtime ? "1" : "absent or 0");
+  s += "\n  SCHED_FIFO: " + (report.fifo_granted ? "granted, priority " + std::to_string(report.priority)
+                                                   : std::string("not granted"));
+  s += std::string("\n  memory locked (mlockall, stack prefaulted): ") + (report.memory_locked ? "yes" : "no");
+  s += "\n  CPU affinity: " + (report.affinity_set ? "pinned to CPU " + std::to_string(options.cpu)
+                                                     : std::string("not pinned"));
+  s += "\n  CPU governor:";
+  if (env.governors.empty()) s += " unknown";
+  for (std::size_t cpu = 0; cpu < env.governors.size(); ++cpu) {
+    if (options.cpu >= 0 && static_cast<int>(cpu) != options.cpu) continue;
+    s += " cpu" + std::to_string(cpu) + "=" + (env.governors[cpu].empty() ? "none" : env.governors[cpu]);
+  }
+  s += "\n";
+  return s;
+}
 
 RtReport apply_rt_options(const RtOptions& options) {
   RtReport report;
@@ -74,6 +139,8 @@ RtReport apply_rt_options(const RtOptions& options) {
       }
     }
   }
+  report.environment = read_rt_environment();
+  judge_real_time(options, report);
   return report;
 }
 

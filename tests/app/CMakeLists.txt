@@ -3,6 +3,20 @@ if(NOT TARGET purkinje::app)
   return()
 endif()
 
+# The program as the board runs it (the aarch64 preset: under qemu, no simulator): it starts,
+# and it finds the three plugins the build made.
+if(NOT TARGET purkinje::sim_simbody)
+  add_test(NAME app.program_help COMMAND purkinje --help)
+  set_tests_properties(app.program_help PROPERTIES PASS_REGULAR_EXPRESSION "run;plugins")
+  add_test(NAME app.program_plugins COMMAND purkinje plugins)
+  set_tests_properties(app.program_plugins PROPERTIES
+    PASS_REGULAR_EXPRESSION "cerebellar +abi [0-9]+.*hold +abi [0-9]+.*position +abi [0-9]+"
+    FAIL_REGULAR_EXPRESSION "FAILED")
+  add_test(NAME app.program_no_simulator COMMAND purkinje run ${PROJECT_SOURCE_DIR}/config/tasks/circle.yaml --hal sim)
+  set_tests_properties(app.program_no_simulator PROPERTIES PASS_REGULAR_EXPRESSION "this build has no simulator")
+  return()
+endif()
+
 add_executable(test_app_config test_yaml_reader.cpp test_task_config.cpp test_trajectory.cpp)
 target_link_libraries(test_app_config PRIVATE purkinje::app GTest::gtest_main)
 target_compile_definitions(test_app_config PRIVATE PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
