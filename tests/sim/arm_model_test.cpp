@@ -19,7 +19,7 @@ ArmModel baxter_model(bool assist = true) {
 }
 
 // A pose inside every limit with every joint bent, so no gravity term vanishes by symmetry.
-const JointVector kPose = {0.3, -0.6, -0.4, 1.2, 0.5, 0.9, -0.7, 0.0};
+constexpr const JointVector& kPose = test::kBaxterPose;
 
 TEST(ArmModel, GravityTorqueIsTheGradientOfPotentialEnergy) {
   const ArmModel model = baxter_model(false);

@@ -9,15 +9,8 @@
 namespace purkinje::sim {
 namespace {
 
-const JointVector kPose = {0.3, -0.6, -0.4, 1.2, 0.5, 0.9, -0.7, 0.0};
-
-JointCommand position_command(const JointVector& q) {
-  JointCommand c;
-  c.mode = CommandMode::kPosition;
-  c.dof = 7;
-  c.position_rad = q;
-  return c;
-}
+constexpr const JointVector& kPose = test::kBaxterPose;
+using test::position_command;
 
 TEST(PositionControl, StepResponseSettlesOnEveryJoint) {
   SimbodyArm arm(test::baxter_config());

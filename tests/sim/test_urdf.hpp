@@ -68,4 +68,15 @@ inline ArmConfig baxter_config() {
   return c;
 }
 
+// A pose inside every joint's range, away from singularities, for the Baxter arm tests.
+inline constexpr JointVector kBaxterPose = {0.3, -0.6, -0.4, 1.2, 0.5, 0.9, -0.7, 0.0};
+
+inline JointCommand position_command(const JointVector& q) {
+  JointCommand c;
+  c.mode = CommandMode::kPosition;
+  c.dof = 7;
+  c.position_rad = q;
+  return c;
+}
+
 }  // namespace purkinje::sim::test
