@@ -4,6 +4,18 @@
 
 namespace purkinje::app {
 
+ControllerConfig base_controller_config(const HardwareInterface& hardware, const TaskConfig& task,
+                                        const Trajectory& trajectory) {
+  ControllerConfig config;
+  config.dof = hardware.dof();
+  config.period_s = task.sample_period_s;
+  config.joint_names = hardware.joint_names();
+  config.effort_limit_nm = hardware.effort_limit_nm();
+  config.envelope = reference_envelope(trajectory);
+  config.seed = task.seed;
+  return config;
+}
+
 LoadedController ControllerFactory::make(const std::string& name_or_path) const {
   try {
     LoadedController plugin = LoadedController::load(name_or_path, default_plugin_search_path());

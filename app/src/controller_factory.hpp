@@ -6,10 +6,17 @@
 #include <string>
 
 #include "purkinje/controller_interface.hpp"
+#include "purkinje/hardware_interface.hpp"
 #include "purkinje/plugin_loader.hpp"
 #include "task_config.hpp"
+#include "trajectory.hpp"
 
 namespace purkinje::app {
+
+// The arm-and-task part of every controller's configuration: the HAL's joints and limits,
+// the task's period and seed, the trajectory's envelope.
+ControllerConfig base_controller_config(const HardwareInterface& hardware, const TaskConfig& task,
+                                        const Trajectory& trajectory);
 
 class ControllerFactory {
  public:

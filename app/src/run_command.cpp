@@ -273,13 +273,7 @@ int run_task(const RunOptions& options) {
   HardwareInterface& hardware = over_dds ? static_cast<HardwareInterface&>(*dds) : arm->hardware();
   if (arm) fk = [&arm](const JointVector& q) { return arm->end_effector_position_m(q); };
 
-  ControllerConfig config;
-  config.dof = hardware.dof();
-  config.period_s = task.sample_period_s;
-  config.joint_names = hardware.joint_names();
-  config.effort_limit_nm = hardware.effort_limit_nm();
-  config.envelope = reference_envelope(trajectory);
-  config.seed = task.seed;
+  const ControllerConfig config = base_controller_config(hardware, task, trajectory);
   const ControllerFactory factory(task, config);
 
   LoopConfig loop_config;

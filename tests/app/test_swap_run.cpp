@@ -114,14 +114,7 @@ struct SwapRun {
         reference(trajectory, trial_segments(task.order, task.segments, 3, task.seed)),
         loop(hw, {1.0 / task.sample_period_s, ClockMode::kLockstep}),
         manager(loop) {
-    ControllerConfig config;
-    config.dof = hw.dof();
-    config.period_s = task.sample_period_s;
-    config.joint_names = hw.joint_names();
-    config.effort_limit_nm = hw.effort_limit_nm();
-    config.envelope = reference_envelope(trajectory);
-    config.seed = task.seed;
-    const ControllerFactory factory(task, config);
+    const ControllerFactory factory(task, base_controller_config(hw, task, trajectory));
     for (const char* name : {"cerebellar", "position", "hold"}) manager.add(factory.make(name));
     cerebellar = manager.find("cerebellar");
     position = manager.find("position");
