@@ -31,6 +31,10 @@ target_link_libraries(purkinje_sim_simbody
 set_target_properties(purkinje_sim_simbody PROPERTIES CXX_STANDARD 17)
 # g++ 12 -O2 false positives inside Simbody's Vec.h.
 target_compile_options(purkinje_sim_simbody PRIVATE -Wno-array-bounds)
+# Debian builds libSimTKcommon without NDEBUG, and its inline State code lays out cache
+# entries by NDEBUG: our copies must match the library's, or one overrides the other and
+# the State is read with the wrong layout (a crash in realizeTopology).
+target_compile_options(purkinje_sim_simbody PRIVATE -UNDEBUG)
 add_library(purkinje::sim_simbody ALIAS purkinje_sim_simbody)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/validation/CMakeLists.txt)
