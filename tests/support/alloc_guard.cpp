@@ -2,6 +2,7 @@
 // linking the guard always links the replacements.
 #include "alloc_guard.hpp"
 
+#include <atomic>
 #include <cstddef>
 #include <cstdlib>
 #include <new>
@@ -17,6 +18,13 @@ namespace {
 // Trivial thread_local: no constructor, so reading it never allocates itself.
 // initial-exec: the executable's static TLS, never __tls_get_addr (which may malloc).
 __attribute__((tls_model("initial-exec"))) thread_local std::uint64_t t_allocations = 0;
+// Every thread's, for paths that hand work to another thread.
+std::atomic<std::uint64_t> g_allocations{0};
+
+inline void note_allocation() noexcept {
+  ++t_allocations;
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
 
 #if PURKINJE_ALLOC_GUARD_MALLOC
 extern "C" {
@@ -40,12 +48,12 @@ void raw_free(void* ptr) noexcept { std::free(ptr); }
 #endif
 
 void* counted(std::size_t size) noexcept {
-  ++t_allocations;
+  note_allocation();
   return raw_malloc(size == 0 ? 1 : size);
 }
 
 void* counted_aligned(std::size_t size, std::align_val_t alignment) noexcept {
-  ++t_allocations;
+  note_allocation();
   return raw_aligned(static_cast<std::size_t>(alignment), size == 0 ? 1 : size);
 }
 
@@ -58,36 +66,40 @@ void* or_throw(void* p) {
 
 namespace purkinje::test {
 
-AllocationGuard::AllocationGuard() noexcept : start_(t_allocations) {}
+AllocationGuard::AllocationGuard() noexcept
+    : start_(t_allocations), start_all_(g_allocations.load(std::memory_order_relaxed)) {}
 AllocationGuard::~AllocationGuard() = default;
 std::uint64_t AllocationGuard::allocations() const noexcept { return t_allocations - start_; }
+std::uint64_t AllocationGuard::allocations_all_threads() const noexcept {
+  return g_allocations.load(std::memory_order_relaxed) - start_all_;
+}
 
 }  // namespace purkinje::test
 
 #if PURKINJE_ALLOC_GUARD_MALLOC
 extern "C" {
 void* malloc(std::size_t size) {
-  ++t_allocations;
+  note_allocation();
   return __libc_malloc(size);
 }
 void* calloc(std::size_t count, std::size_t size) {
-  ++t_allocations;
+  note_allocation();
   return __libc_calloc(count, size);
 }
 void* realloc(void* ptr, std::size_t size) {
-  ++t_allocations;
+  note_allocation();
   return __libc_realloc(ptr, size);
 }
 void* memalign(std::size_t alignment, std::size_t size) {
-  ++t_allocations;
+  note_allocation();
   return __libc_memalign(alignment, size);
 }
 void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  ++t_allocations;
+  note_allocation();
   return __libc_memalign(alignment, size);
 }
 int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  ++t_allocations;
+  note_allocation();
   void* p = __libc_memalign(alignment, size);
   if (p == nullptr) return 12;  // ENOMEM
   *out = p;
