@@ -12,9 +12,10 @@ add_library(purkinje_cerebellum STATIC
   src/weights_file.cpp
   src/memory_need.cpp
   src/dcn_raster.cpp
+  src/step_worker.cpp
 )
 target_include_directories(purkinje_cerebellum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(purkinje_cerebellum PUBLIC purkinje::plugin_api)
+target_link_libraries(purkinje_cerebellum PUBLIC purkinje::plugin_api PRIVATE Threads::Threads)
 set_target_properties(purkinje_cerebellum PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Lets GCC if-convert the granule loop's selects around a division and vectorise it; the
 # network never relies on floating-point traps.

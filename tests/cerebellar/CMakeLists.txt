@@ -7,6 +7,7 @@ add_executable(test_cerebellar
   test_weights_file.cpp
   test_controller.cpp
   test_memory_need.cpp
+  test_pipeline.cpp
 )
 target_link_libraries(test_cerebellar PRIVATE purkinje_cerebellum GTest::gtest_main)
 gtest_discover_tests(test_cerebellar TEST_PREFIX "cerebellar." DISCOVERY_TIMEOUT 60)

@@ -1,6 +1,8 @@
 // A ControllerConfig for a 7-joint arm (Baxter's left arm), the circle task's ranges.
 #pragma once
 
+#include <cmath>
+
 #include "purkinje/controller_interface.hpp"
 
 namespace purkinje::cerebellar::test {
@@ -33,6 +35,19 @@ inline ControllerConfig small_config() {
   c.params.set_numbers("mf_per_variable", {3});
   c.params.set_numbers("cells_per_side", {5});
   return c;
+}
+
+// Step n of a closed-loop stand-in: the desired state sweeps each joint's envelope at 0.5 Hz
+// and the arm follows 70 ms behind, slightly short of it (so there is error to learn from).
+inline void sweep_envelope(const ControllerConfig& c, int n, JointReference& desired, JointState& state) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double t = 0.002 * n;
+  for (std::size_t j = 0; j < 7; ++j) {
+    const double lo = c.envelope.position_min_rad[j], hi = c.envelope.position_max_rad[j];
+    desired.position_rad[j] = 0.5 * (lo + hi) + 0.5 * (hi - lo) * std::sin(kPi * t + j);
+    desired.velocity_rad_s[j] = 0.5 * (hi - lo) * kPi * std::cos(kPi * t + j);
+    state.position_rad[j] = 0.5 * (lo + hi) + 0.45 * (hi - lo) * std::sin(kPi * (t - 0.07) + j);
+  }
 }
 
 }  // namespace purkinje::cerebellar::test

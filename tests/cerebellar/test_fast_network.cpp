@@ -192,14 +192,8 @@ TEST(FastNetwork, ControllerCommandsMatchTheReferenceEngine) {
   ASSERT_TRUE(fast.activate(state, a).is_ok());
   ASSERT_TRUE(ref.activate(state, b).is_ok());
   for (int n = 0; n < 2000; ++n) {
-    const double t = 0.002 * n;
-    for (std::size_t j = 0; j < 7; ++j) {
-      const double lo = fast_cfg.envelope.position_min_rad[j], hi = fast_cfg.envelope.position_max_rad[j];
-      desired.position_rad[j] = 0.5 * (lo + hi) + 0.5 * (hi - lo) * std::sin(kPi * t + j);
-      desired.velocity_rad_s[j] = 0.5 * (hi - lo) * kPi * std::cos(kPi * t + j);
-      state.position_rad[j] = 0.5 * (lo + hi) + 0.45 * (hi - lo) * std::sin(kPi * (t - 0.07) + j);
-    }
-    UpdateInput in{t, 0.002, &state, &desired};
+    cerebellar::test::sweep_envelope(fast_cfg, n, desired, state);
+    UpdateInput in{0.002 * n, 0.002, &state, &desired};
     ASSERT_TRUE(fast.update(in, a).is_ok());
     ASSERT_TRUE(ref.update(in, b).is_ok());
     for (std::size_t j = 0; j < 7; ++j) ASSERT_EQ(a.torque_nm[j], b.torque_nm[j]) << "step " << n << " joint " << j;

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <stdexcept>
 
 #include <filesystem>
 
@@ -28,7 +30,10 @@ void check_machine_memory(const CerebellarSettings& s) {
 
 }  // namespace
 
+CerebellarController::~CerebellarController() = default;
+
 void CerebellarController::configure(const ControllerConfig& config) {
+  worker_.reset();  // configured again: the old step's thread stops before anything it touches changes
   settings_ = read_settings(config);
   const CerebellarSettings& s = settings_;
   dof_ = config.dof;
@@ -44,16 +49,26 @@ void CerebellarController::configure(const ControllerConfig& config) {
   afferent_qdot_ = JointDelayLine(s.afferent_delay_steps);
   cause_q_ = JointDelayLine(s.afferent_delay_steps + s.efferent_delay_steps);
   cause_qdot_ = JointDelayLine(s.afferent_delay_steps + s.efferent_delay_steps);
-  efferent_ = JointDelayLine(s.efferent_delay_steps);
   mf_spikes_.assign(s.shape.joints * NetworkShape::kVariables, 0);
   cf_spikes_.assign(s.shape.pc_count(), 0);
   decoded_nm_.assign(s.shape.joints, 0.0);
   dcn_raster_ = std::make_shared<DcnRaster>(config.params, s.shape.pc_count());
+
+  const unsigned cpus = usable_cpus();
+  if (s.pipeline == PipelineMode::kAlways && cpus < 2)
+    throw std::runtime_error("cerebellar: pipeline: always needs 2 CPUs, and this process may use " +
+                             std::to_string(cpus) + " (its affinity mask); use pipeline: auto or never");
+  const bool pipelined = s.pipeline == PipelineMode::kAlways ||
+                         (s.pipeline == PipelineMode::kAuto && cpus >= 2 && s.efferent_delay_steps >= 1);
+  // Pipelined, a step's torque is read one tick after it was computed: that tick is part of the delay.
+  efferent_ = JointDelayLine(pipelined ? s.efferent_delay_steps - 1 : s.efferent_delay_steps);
+  if (pipelined) worker_ = std::make_unique<StepWorker>([this] { step_network(); });
 }
 
 Status CerebellarController::activate(const JointState& state, const JointCommand& last_command) noexcept {
   if (!network_) return Status::error("cerebellar: activate before configure");
   if (state.dof != dof_) return Status::error("cerebellar: state dof differs from the configured dof");
+  settle();
   // As if the arm had rested here with its desired state equal to its state: no error yet.
   const JointVector zero{};
   afferent_q_.fill(state.position_rad);
@@ -63,6 +78,8 @@ Status CerebellarController::activate(const JointState& state, const JointComman
   // Bumpless: the torques already on their way are the last command's; after a position-mode
   // controller, the torque the springs carry now (what that controller's motors were applying).
   efferent_.fill(last_command.mode == CommandMode::kTorque ? last_command.torque_nm : state.effort_nm);
+  // Pipelined, the first update pushes this before any step has run: the same torque again.
+  if (worker_) network_torque_nm_ = last_command.mode == CommandMode::kTorque ? last_command.torque_nm : state.effort_nm;
   network_->reset_activity();
   decoder_.reset();
   return Status::ok();
@@ -76,6 +93,7 @@ Status CerebellarController::update(const UpdateInput& input, JointCommand& comm
   const JointReference& ref = *input.reference;
   const CerebellarSettings& s = settings_;
   const std::size_t n = s.shape.joints;
+  settle();  // the previous step's torque is in network_torque_nm_, and error_ is free
 
   const JointVector& q_sensed = afferent_q_.push(state.position_rad);
   const JointVector& qdot_sensed = afferent_qdot_.push(state.velocity_rad_s);
@@ -84,13 +102,15 @@ Status CerebellarController::update(const UpdateInput& input, JointCommand& comm
   for (std::size_t j = 0; j < n; ++j)
     error_[j] = s.error_kp[j] * (q_cause[j] - q_sensed[j]) + s.error_kv[j] * (qdot_cause[j] - qdot_sensed[j]);
 
-  mossy_.encode(ref.position_rad, q_sensed, ref.velocity_rad_s, qdot_sensed, mf_spikes_);
-  const std::size_t n_cf = climbing_.encode({error_.data(), n}, cf_spikes_);
-  network_->step(mf_spikes_, {cf_spikes_.data(), n_cf});
-  decoder_.update(network_->dcn_spikes(), decoded_nm_);
-  dcn_raster_->record(network_->dcn_spikes());
-  std::copy(decoded_nm_.begin(), decoded_nm_.end(), network_torque_nm_.begin());
+  step_q_des_ = ref.position_rad;
+  step_qdot_des_ = ref.velocity_rad_s;
+  step_q_sensed_ = q_sensed;
+  step_qdot_sensed_ = qdot_sensed;
+  // Pipelined: this tick's step runs beside the arm's, and the torque arriving now is the
+  // previous step's, through a line one step shorter: the same torque as stepping here.
+  if (!worker_) step_network();
   const JointVector& arriving = efferent_.push(network_torque_nm_);
+  if (worker_) worker_->post();
 
   command.mode = CommandMode::kTorque;
   command.dof = dof_;
@@ -110,7 +130,17 @@ Status CerebellarController::update(const UpdateInput& input, JointCommand& comm
   return Status::ok();
 }
 
+void CerebellarController::step_network() noexcept {
+  mossy_.encode(step_q_des_, step_q_sensed_, step_qdot_des_, step_qdot_sensed_, mf_spikes_);
+  const std::size_t n_cf = climbing_.encode({error_.data(), settings_.shape.joints}, cf_spikes_);
+  network_->step(mf_spikes_, {cf_spikes_.data(), n_cf});
+  decoder_.update(network_->dcn_spikes(), decoded_nm_);
+  dcn_raster_->record(network_->dcn_spikes());
+  std::copy(decoded_nm_.begin(), decoded_nm_.end(), network_torque_nm_.begin());
+}
+
 void CerebellarController::cleanup() {
+  worker_.reset();
   network_.reset();
   mf_spikes_.clear();
   cf_spikes_.clear();
@@ -118,17 +148,20 @@ void CerebellarController::cleanup() {
 }
 
 const FastCerebellarNetwork* CerebellarController::fast_network() const noexcept {
+  settle();
   const auto* e = dynamic_cast<const FastEngine*>(network_.get());
   return e == nullptr ? nullptr : &e->network();
 }
 
 const CerebellarNetwork* CerebellarController::reference_network() const noexcept {
+  settle();
   const auto* e = dynamic_cast<const ReferenceEngine*>(network_.get());
   return e == nullptr ? nullptr : &e->network();
 }
 
 bool CerebellarController::save_state(const std::string& path) const {
   if (!network_) return false;
+  settle();
   save_weights(path, settings_.shape, network_->weights(), climbing_.state());
   if (dcn_raster_->enabled()) dcn_raster_->write((std::filesystem::path(path).parent_path() / "dcn_raster.csv").string());
   return true;
@@ -136,6 +169,7 @@ bool CerebellarController::save_state(const std::string& path) const {
 
 bool CerebellarController::load_state(const std::string& path) {
   if (!network_) return false;
+  settle();
   // A resumed run continues the saved random stream; weights_in (a new run) keeps its own seed.
   const ClimbingFibreState climbing = load_weights(path, settings_.shape, network_->weights());
   if (!climbing.burst_left.empty()) climbing_.restore(climbing);

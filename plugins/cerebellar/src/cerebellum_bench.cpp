@@ -88,6 +88,7 @@ ControllerConfig bench_config(const std::vector<JointVector>& q, const std::vect
   }
   c.params.set_text("engine", o.engine == EngineKind::kFast ? "fast" : "reference");
   if (o.ltd_budget_updates >= 0.0) c.params.set_numbers("ltd_budget_updates", {o.ltd_budget_updates});
+  c.params.set_text("pipeline", "never");  // the controller alone, on one core: what this bench states
   return c;
 }
 

@@ -172,6 +172,13 @@ CerebellarSettings read_settings(const ControllerConfig& config) {
   s.engine = engine == "fast" ? EngineKind::kFast : EngineKind::kReference;
   s.fast.ltd_budget_updates = static_cast<std::uint64_t>(
       p.number("ltd_budget_updates", static_cast<double>(s.fast.ltd_budget_updates), 0, 1e12));
+  const std::string pipeline = p.text("pipeline", "never");
+  if (pipeline != "auto" && pipeline != "always" && pipeline != "never")
+    fail(p, "pipeline", "expected auto, always or never, got '" + pipeline + "'");
+  s.pipeline = pipeline == "always" ? PipelineMode::kAlways : pipeline == "auto" ? PipelineMode::kAuto : PipelineMode::kNever;
+  if (s.pipeline == PipelineMode::kAlways && s.efferent_delay_steps == 0)
+    fail(p, "pipeline", "always needs an efferent_delay_s of at least one control period (the torque of a step "
+                        "computed beside the arm's can arrive one step later at the earliest)");
   return s;
 }
 

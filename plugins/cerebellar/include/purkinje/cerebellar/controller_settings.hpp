@@ -18,6 +18,15 @@ namespace purkinje::cerebellar {
 // The paper drives six joints (s0..w1); joints past these are held by a PD.
 inline constexpr std::size_t kPaperJoints = 6;
 
+// `pipeline`: the network's step on a second core, in parallel with the arm's. The step
+// for tick k only needs the afferent-delayed state and its torque is due one efferent
+// delay later, so the loop gives the same numbers, bit for bit, either way.
+enum class PipelineMode {
+  kNever,   // `never` (the default): one thread; a plugin takes no second core unasked
+  kAuto,    // `auto`: when the process may use 2 CPUs and the efferent delay is >= 1 step
+  kAlways,  // `always`: refuse to configure otherwise
+};
+
 struct CerebellarSettings {
   NetworkShape shape;
   NetworkParams network;
@@ -35,6 +44,7 @@ struct CerebellarSettings {
   std::string weights_in;                       // empty: start from the initial weights
   EngineKind engine = EngineKind::kFast;        // `engine: fast | reference`
   FastNetworkOptions fast;                      // `ltd_budget_updates` (fast engine only)
+  PipelineMode pipeline = PipelineMode::kNever;
 };
 
 // Off-RT. Throws ParameterError naming the parameter (and its file position) on bad input.
