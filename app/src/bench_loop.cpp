@@ -165,6 +165,7 @@ int bench_loop(const BenchLoopOptions& options) {
     // The run's configuration of the controller: the arm and task part, the task's parameters.
     ControllerConfig config = base_controller_config(arm->hardware(), task, trajectory);
     config.params = task.parameters_for("cerebellar");
+    if (!options.pipeline.empty()) config.params.set_text("pipeline", options.pipeline);
     const double t0 = now_us(CLOCK_MONOTONIC);
     controller.configure(config);
     build_s = 1e-6 * (now_us(CLOCK_MONOTONIC) - t0);
@@ -190,7 +191,7 @@ int bench_loop(const BenchLoopOptions& options) {
     loop.set_reference(&reference);
     loop.set_observer(&observer);
     TrialPerturbations previous;
-    const double wall0 = now_us(CLOCK_MONOTONIC);
+    const double wall0 = now_us(CLOCK_MONOTONIC), process0 = now_us(CLOCK_PROCESS_CPUTIME_ID);
     for (std::uint64_t trial = 0; trial < trials; ++trial) {
       const TrialPerturbations now = task.perturbations_for(trial);
       arm->begin_trial(now, trial == 0 ? nullptr : &previous);
@@ -203,6 +204,8 @@ int bench_loop(const BenchLoopOptions& options) {
       if (n == task.samples_per_trial) results.push_back(metrics.result());
     }
     const double wall_s = 1e-6 * (now_us(CLOCK_MONOTONIC) - wall0);
+    // Every thread's: with the network on a second core, the loop thread's CPU is not all the work.
+    const double process_cpu_s = 1e-6 * (now_us(CLOCK_PROCESS_CPUTIME_ID) - process0);
 
     const double simulated_s = static_cast<double>(times.count) * task.sample_period_s;
     const Percentiles cpu = summarise(times.tick_cpu), wall = summarise(times.tick_wall);
@@ -227,6 +230,7 @@ int bench_loop(const BenchLoopOptions& options) {
       j.begin_object().field("what", "Simbody arm + cerebellar controller, lockstep, " + task.name + " task");
       j.field("rt_factor", simulated_s / cpu_s).field("rt_factor_wall", simulated_s / wall_s);
       j.field("rt_factor_controller", simulated_s / ctl_s).field("rt_factor_arm", simulated_s / arm_s);
+      j.field("rt_factor_process_cpu", simulated_s / process_cpu_s).field("pipelined", controller.pipelined());
       j.field("tick_us_p50", cpu.p50).field("tick_us_p99", cpu.p99).field("tick_us_p999", cpu.p999);
       j.field("tick_us_max", cpu.max).field("clock", "CLOCK_THREAD_CPUTIME_ID");
       j.key("tick_wall_us").begin_object().field("p50", wall.p50).field("p99", wall.p99).field("p999", wall.p999);
@@ -247,10 +251,13 @@ int bench_loop(const BenchLoopOptions& options) {
       j.end_object();
       std::fputs(j.str().c_str(), stdout);
     } else {
-      std::printf("arm + cerebellar controller (%s engine), lockstep, %s task: %.2f s simulated (%zu ticks)\n", engine,
-                  task.name.c_str(), simulated_s, times.count);
-      std::printf("  real-time factor %.1f (thread CPU), %.1f (wall); controller alone %.1f, arm alone %.1f\n",
-                  simulated_s / cpu_s, simulated_s / wall_s, simulated_s / ctl_s, simulated_s / arm_s);
+      std::printf("arm + cerebellar controller (%s engine%s), lockstep, %s task: %.2f s simulated (%zu ticks)\n", engine,
+                  controller.pipelined() ? ", network stepped on a second core" : ", one thread", task.name.c_str(),
+                  simulated_s, times.count);
+      std::printf("  real-time factor %.1f (loop thread CPU), %.1f (wall), %.1f (all threads' CPU); "
+                  "controller's update alone %.1f, arm alone %.1f\n",
+                  simulated_s / cpu_s, simulated_s / wall_s, simulated_s / process_cpu_s, simulated_s / ctl_s,
+                  simulated_s / arm_s);
       std::printf("  tick CPU us: p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f   (wall: p50 %.1f p99 %.1f p99.9 %.1f max %.1f)\n",
                   cpu.p50, cpu.p99, cpu.p999, cpu.max, wall.p50, wall.p99, wall.p999, wall.max);
       std::printf("  split, CPU us per tick: arm mean %.1f (p50 %.1f, p99.9 %.1f), controller mean %.1f (p50 %.1f, "

@@ -11,6 +11,7 @@ struct BenchLoopOptions {
   std::string task_file;  // empty: config/tasks/circle.yaml
   double seconds = 10.0;  // simulated; whole trials of the task, the last one cut short
   bool json = false;
+  std::string pipeline;   // the cerebellar `pipeline` parameter; empty: the task's
 };
 
 // Exit code: 0, 1 on a failure while running, 2 on a bad task or arm file.

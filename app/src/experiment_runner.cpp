@@ -1,6 +1,7 @@
 #include "experiment_runner.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,6 +16,7 @@
 #include <map>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 namespace purkinje::app {
 
@@ -39,9 +41,28 @@ std::uint64_t trials_done(const std::string& stage_dir) {
   return lines > 0 ? lines - 1 : 0;
 }
 
-pid_t spawn(const std::string& program, const std::vector<std::string>& args, const std::string& log) {
+// The CPUs this process may use, in order.
+std::vector<int> usable_cpu_ids() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> ids;
+  if (sched_getaffinity(0, sizeof(set), &set) == 0)
+    for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
+      if (CPU_ISSET(cpu, &set)) ids.push_back(cpu);
+  return ids;
+}
+
+// `cpu` >= 0: the stage runs on that CPU alone, so stages side by side do not share cores
+// (and a controller's `pipeline: auto` sees one CPU and stays on one thread).
+pid_t spawn(const std::string& program, const std::vector<std::string>& args, const std::string& log, int cpu) {
   const pid_t pid = fork();
   if (pid != 0) return pid;
+  if (cpu >= 0) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    sched_setaffinity(0, sizeof(one), &one);
+  }
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd >= 0) {
     dup2(fd, STDOUT_FILENO);
@@ -117,6 +138,10 @@ std::vector<StageOutcome> run_stages(const Plan& plan, const std::string& progra
   enum class State { kPending, kRunning, kDone };
   std::vector<State> state(n, State::kPending);
   std::map<pid_t, std::size_t> running;
+  // jobs > 1: each running stage holds a slot, and a slot is a CPU.
+  const std::vector<int> cpus = usable_cpu_ids();
+  std::vector<bool> slot_busy(static_cast<std::size_t>(jobs), false);
+  std::map<pid_t, std::size_t> slot_of;
   std::vector<std::chrono::steady_clock::time_point> started(n);
   std::uint64_t finished_trials = 0;
   std::size_t finished = 0;
@@ -155,7 +180,9 @@ std::vector<StageOutcome> run_stages(const Plan& plan, const std::string& progra
       if (dep < n && state[dep] != State::kDone) continue;
       std::vector<std::string> args = {"run", (fs::path(dirs[i]) / "task.yaml").string(), "--out", dirs[i], "--telemetry",
                                        s.telemetry_trials.empty() ? "none" : join(s.telemetry_trials)};
-      const pid_t pid = spawn(program, args, out[i].log);
+      const std::size_t slot = static_cast<std::size_t>(std::find(slot_busy.begin(), slot_busy.end(), false) - slot_busy.begin());
+      const int cpu = jobs > 1 && !cpus.empty() ? cpus[slot % cpus.size()] : -1;
+      const pid_t pid = spawn(program, args, out[i].log, cpu);
       started[i] = std::chrono::steady_clock::now();
       if (pid < 0) {
         state[i] = State::kDone;
@@ -164,6 +191,8 @@ std::vector<StageOutcome> run_stages(const Plan& plan, const std::string& progra
         continue;
       }
       running[pid] = i;
+      slot_of[pid] = slot;
+      slot_busy[slot] = true;
       state[i] = State::kRunning;
     }
     int status = 0;
@@ -171,6 +200,8 @@ std::vector<StageOutcome> run_stages(const Plan& plan, const std::string& progra
     if (pid > 0 && running.count(pid) != 0) {
       const std::size_t i = running[pid];
       running.erase(pid);
+      slot_busy[slot_of[pid]] = false;
+      slot_of.erase(pid);
       state[i] = State::kDone;
       ++finished;
       out[i].wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started[i]).count();

@@ -127,6 +127,8 @@ int main(int argc, char** argv) {
   bench_loop_cmd->add_option("--task", loop_bench.task_file, "Task file (default: config/tasks/circle.yaml)")
       ->check(CLI::ExistingFile);
   bench_loop_cmd->add_flag("--json", loop_bench.json, "Print JSON");
+  bench_loop_cmd->add_option("--pipeline", loop_bench.pipeline, "The network on a second core: auto, always or never (default: the task's)")
+      ->check(CLI::IsMember({"auto", "always", "never"}));
 
   std::vector<std::string> recordings;
   bool validate_json = false, no_assist_spring = false;

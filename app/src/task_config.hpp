@@ -72,7 +72,9 @@ struct TaskConfig {
   double max_torque_rate_nm_s = kDefaultMaxTorqueRateNmS;
   std::uint32_t overrun_fault_ticks = 10;
   // `checkpoint: {every_trials: N}`: the learned state and progress saved every N trials (0: off).
-  std::uint64_t checkpoint_every_trials = 25;
+  // 100: the cerebellum's checkpoint (144 MB written, synced and hashed) takes ~1.6 s, about 1 %
+  // of 100 trials' run, and a crash costs at most 100 trials, recomputed on resume.
+  std::uint64_t checkpoint_every_trials = 100;
   std::map<std::string, ParameterSet> controllers;
   // The same values in file order, for the record in summary.json.
   std::map<std::string, std::vector<std::pair<std::string, ParameterSet::Value>>> controller_values;

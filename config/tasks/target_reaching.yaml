@@ -17,6 +17,7 @@ metrics:
 perturbations: []
 controller: cerebellar
 controllers:
-  cerebellar: {}
+  # The network steps on a second core when there is one: the same numbers, bit for bit, faster.
+  cerebellar: {pipeline: auto}
   position: {}
   hold: {}

@@ -221,7 +221,7 @@ TEST(TaskConfig, PerturbationWithAnUnknownParameterIsAnError) {
 
 TEST(TaskConfig, ControllerParametersKeepTheirKindAndOrigin) {
   TempDir dir;
-  const std::string path = circle_with(dir, "  cerebellar: {}",
+  const std::string path = circle_with(dir, "  cerebellar: {pipeline: auto}",
                                        "  cerebellar:\n    alpha: [0.75, 1.0]\n    ltp: 0.002\n"
                                        "    mode: fast\n    plastic: true");
   const TaskConfig task = load_task(path);
@@ -344,7 +344,7 @@ TEST(TaskConfigBadInput, ZeroBlockNormalIsNotADirection) {
 }
 
 TEST(TaskConfigBadInput, ControllerParameterMappingIsNotAValue) {
-  expect_task_error("  cerebellar: {}", "  cerebellar: {alpha: {a: 1}}", "alpha", 23,
+  expect_task_error("  cerebellar: {pipeline: auto}", "  cerebellar: {alpha: {a: 1}}", "alpha", 23,
                     "controllers.cerebellar.alpha: expected a number, a list of numbers, a string or true/false, "
                     "got a mapping");
 }
