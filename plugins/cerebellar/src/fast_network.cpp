@@ -76,7 +76,7 @@ template <bool nmda_gaba>
 
 // One loop per cell type (no branch on the type inside it), each compiled on x86-64 for
 // AVX-512, AVX2 and the baseline; the loader picks the widest this CPU has.
-#if defined(__x86_64__) && defined(__GNUC__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_THREAD__)  // TSan cannot run ifunc resolvers
 #define PURKINJE_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define PURKINJE_SIMD_CLONES

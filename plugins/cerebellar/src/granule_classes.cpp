@@ -20,7 +20,7 @@ std::uint64_t pair_key(float g, float f) noexcept {
 // The M x M pair values of one joint from its per-fibre means and factors (AMPA mean, exp
 // factor), in the reference's expressions: adds and multiplies only, so the vector clones
 // (AVX-512, AVX2, baseline; x86-64) give the same bits as the scalar loop.
-#if defined(__x86_64__) && defined(__GNUC__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_THREAD__)  // TSan cannot run ifunc resolvers
 __attribute__((target_clones("avx512f", "avx2", "default")))
 #endif
 void tabulate_joint(std::size_t M, double leak, const double* __restrict mean, const double* __restrict factor,
@@ -38,7 +38,7 @@ void tabulate_joint(std::size_t M, double leak, const double* __restrict mean, c
 
 // True when a row's values differ (bitwise) from those of its group's first row: an old
 // group split. No early exit, so the clones check 8 or 16 rows per instruction.
-#if defined(__x86_64__) && defined(__GNUC__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_THREAD__)  // TSan cannot run ifunc resolvers
 __attribute__((target_clones("avx512f", "avx2", "default")))
 #endif
 bool any_row_left_its_group(std::size_t n, const float* __restrict g, const float* __restrict f,
