@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "purkinje/fnv1a64.hpp"
+
 namespace purkinje::app {
 
 namespace {
@@ -47,7 +49,7 @@ class Record {
     return *this;
   }
   Record& put(const std::string& key, std::uint64_t value) { return put(key, std::to_string(value)); }
-  std::string sealed() const { return text_ + kChecksumKey + " " + hex64(fnv1a64(text_)) + "\n"; }
+  std::string sealed() const { return text_ + kChecksumKey + " " + hex64(fnv1a64(text_.data(), text_.size())) + "\n"; }
 
  private:
   std::string text_;
@@ -67,9 +69,9 @@ class RecordReader {
       throw CheckpointError(path + ": truncated: expected a last line '" + tail + "<16 hex digits>'");
     const std::string body = text.substr(0, body_end + 1);
     const std::string stored = text.substr(body_end + 1 + tail.size(), text.size() - body_end - 2 - tail.size());
-    if (stored != hex64(fnv1a64(body)))
+    if (stored != hex64(fnv1a64(body.data(), body.size())))
       throw CheckpointError(path + ": bad checksum (file corrupt): " + kChecksumKey + " " + stored + ", the content's is " +
-                            hex64(fnv1a64(body)));
+                            hex64(fnv1a64(body.data(), body.size())));
     std::istringstream lines(body);
     std::size_t number = 0;
     for (std::string line; std::getline(lines, line);) {
@@ -136,14 +138,6 @@ void check_version(const RecordReader& r) {
 
 }  // namespace
 
-std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t hash) noexcept {
-  for (unsigned char b : bytes) {
-    hash ^= b;
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
-}
-
 std::string hex64(std::uint64_t value) {
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(value));
@@ -153,11 +147,11 @@ std::string hex64(std::uint64_t value) {
 std::uint64_t file_fnv1a64(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open for reading");
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  std::uint64_t hash = kFnv1a64Offset;
   std::vector<char> buffer(1 << 16);  // below malloc's mmap threshold: reused, not mapped anew
   while (in) {
     in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    hash = fnv1a64(std::string_view(buffer.data(), static_cast<std::size_t>(in.gcount())), hash);
+    hash = fnv1a64(buffer.data(), static_cast<std::size_t>(in.gcount()), hash);
   }
   if (in.bad()) throw std::runtime_error(path + ": read failed");
   return hash;

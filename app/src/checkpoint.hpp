@@ -9,7 +9,6 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
-#include <string_view>
 
 namespace purkinje::app {
 
@@ -18,8 +17,6 @@ inline constexpr const char* kCheckpointFolder = "checkpoint";
 inline constexpr const char* kCheckpointProgressName = "progress.txt";
 inline constexpr std::uint64_t kCheckpointFormatVersion = 1;
 
-// FNV-1a 64 of `bytes` (the cerebellar weights file's checksum, for the app's own files).
-std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t hash = 0xcbf29ce484222325ULL) noexcept;
 std::string hex64(std::uint64_t value);
 // FNV-1a 64 of a whole file; throws std::runtime_error naming it when it cannot be read.
 std::uint64_t file_fnv1a64(const std::string& path);

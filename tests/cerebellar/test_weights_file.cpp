@@ -12,6 +12,7 @@
 #include "controller_fixture.hpp"
 #include "purkinje/cerebellar/cerebellar_controller.hpp"
 #include "purkinje/cerebellar/weights_file.hpp"
+#include "purkinje/fnv1a64.hpp"
 
 namespace {
 
@@ -69,7 +70,7 @@ TEST_F(WeightsFile, VersionOneLoadsWithoutAClimbingFibreState) {
   const std::size_t weights_end = 48 + weights_.size() * 4;
   b.resize(weights_end);
   b[8] = 1;
-  const std::uint64_t sum = fnv1a64({reinterpret_cast<const std::byte*>(b.data()), b.size()});
+  const std::uint64_t sum = purkinje::fnv1a64(b.data(), b.size());
   b.insert(b.end(), reinterpret_cast<const char*>(&sum), reinterpret_cast<const char*>(&sum) + sizeof sum);
   write(b);
   std::vector<float> back(weights_.size(), -1.0f);

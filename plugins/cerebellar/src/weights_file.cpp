@@ -6,6 +6,8 @@
 #include <fstream>
 #include <vector>
 
+#include "purkinje/fnv1a64.hpp"
+
 namespace purkinje::cerebellar {
 namespace {
 
@@ -29,14 +31,6 @@ std::span<const std::byte> bytes_of(const void* p, std::size_t n) { return {stat
 
 }  // namespace
 
-std::uint64_t fnv1a64(std::span<const std::byte> bytes, std::uint64_t hash) noexcept {
-  for (std::byte b : bytes) {
-    hash ^= static_cast<std::uint64_t>(b);
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
-}
-
 void save_weights(const std::string& path, const NetworkShape& shape, std::span<const float> weights,
                   const ClimbingFibreState& climbing) {
   if (weights.size() != shape.gc_count() * shape.pc_count())
@@ -56,8 +50,8 @@ void save_weights(const std::string& path, const NetworkShape& shape, std::span<
       bytes_of(&h, sizeof h), bytes_of(weights.data(), weights.size_bytes()),
       bytes_of(climbing.rng.data(), sizeof climbing.rng),
       bytes_of(climbing.burst_left.data(), climbing.burst_left.size() * sizeof(std::int32_t))};
-  std::uint64_t sum = 0xcbf29ce484222325ULL;
-  for (const auto& part : parts) sum = fnv1a64(part, sum);
+  std::uint64_t sum = kFnv1a64Offset;
+  for (const auto& part : parts) sum = fnv1a64(part.data(), part.size(), sum);
 
   const std::string tmp = path + ".tmp";
   {
@@ -109,10 +103,10 @@ ClimbingFibreState load_weights(const std::string& path, const NetworkShape& sha
   }
   in.read(reinterpret_cast<char*>(&stored), sizeof stored);
   if (!in) fail(path, "read failed");
-  std::uint64_t sum = fnv1a64(bytes_of(scratch.data(), weights.size_bytes()), fnv1a64(bytes_of(&h, sizeof h)));
+  std::uint64_t sum = fnv1a64(scratch.data(), weights.size_bytes(), fnv1a64(&h, sizeof h));
   if (h.version >= 2) {
-    sum = fnv1a64(bytes_of(climbing.rng.data(), sizeof climbing.rng), sum);
-    sum = fnv1a64(bytes_of(climbing.burst_left.data(), climbing.burst_left.size() * sizeof(std::int32_t)), sum);
+    sum = fnv1a64(climbing.rng.data(), sizeof climbing.rng, sum);
+    sum = fnv1a64(climbing.burst_left.data(), climbing.burst_left.size() * sizeof(std::int32_t), sum);
   }
   if (sum != stored) fail(path, "bad checksum (file corrupt)");
   std::memcpy(weights.data(), scratch.data(), weights.size_bytes());

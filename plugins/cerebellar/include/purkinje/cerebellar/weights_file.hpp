@@ -22,8 +22,6 @@ class WeightsFileError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-std::uint64_t fnv1a64(std::span<const std::byte> bytes, std::uint64_t hash = 0xcbf29ce484222325ULL) noexcept;
-
 // Off-RT. Writes `path` (through a temporary file renamed into place); throws WeightsFileError.
 void save_weights(const std::string& path, const NetworkShape& shape, std::span<const float> weights,
                   const ClimbingFibreState& climbing);
