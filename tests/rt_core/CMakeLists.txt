@@ -42,7 +42,8 @@ add_executable(purkinje_rt_alloc_tests test_rt_allocation.cpp test_switch_alloca
 target_link_libraries(purkinje_rt_alloc_tests PRIVATE
   purkinje::rt_core purkinje::hal_mock purkinje_test_alloc_guard GTest::gtest_main)
 target_compile_definitions(purkinje_rt_alloc_tests PRIVATE ${plugin_dirs})
-add_dependencies(purkinje_rt_alloc_tests purkinje_controller_hold purkinje_controller_position)
+add_dependencies(purkinje_rt_alloc_tests purkinje_controller_hold purkinje_controller_position
+  purkinje_controller_factory)
 gtest_discover_tests(purkinje_rt_alloc_tests TEST_PREFIX "rt_core.alloc.")
 
 # Two-thread stress of the lock-free primitives; again under ThreadSanitizer unless the

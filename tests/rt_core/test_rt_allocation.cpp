@@ -1,5 +1,5 @@
-// The RT path allocates nothing: loop + hold plugin (through the loader) + mock backend,
-// with the telemetry ring and logger thread running.
+// The RT path allocates nothing: loop + each shipped plugin but the cerebellum (through the
+// loader) + mock backend, with the telemetry ring and logger thread running.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 #include <new>
+#include <ostream>
 #include <thread>
 #include <vector>
 
@@ -68,7 +69,29 @@ TEST(AllocationGuard, IgnoresOtherThreads) {
   other.join();
 }
 
-TEST(RtPath, LoopWithHoldPluginAndLoggerAllocatesNothing) {
+// The all-threads count sees what the per-thread one leaves out.
+TEST(AllocationGuard, AllThreadsCountsOtherThreads) {
+  AllocationGuard guard;
+  std::thread other([] {
+    auto* v = new std::vector<int>(10);
+    escape(v);
+    delete v;
+  });
+  other.join();
+  EXPECT_GE(guard.allocations_all_threads(), 2u);  // the vector and its storage, plus the thread's own
+}
+
+// Each shipped controller but the cerebellum (its own test runs it at full size), by name,
+// and the interface it claims.
+struct Plugin {
+  const char* name;
+  CommandMode mode;
+};
+void PrintTo(const Plugin& p, std::ostream* os) { *os << p.name; }
+
+class RtPath : public ::testing::TestWithParam<Plugin> {};
+
+TEST_P(RtPath, LoopWithPluginAndLoggerAllocatesNothing) {
   constexpr double kRateHz = 500.0;
   constexpr std::uint64_t kTicks = 5000;
   const std::vector<std::string> names = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
@@ -80,13 +103,13 @@ TEST(RtPath, LoopWithHoldPluginAndLoggerAllocatesNothing) {
   start.velocity_rad_s = {0.2, 0.0, 0.0, 0.0, 0.0, 0.0, -0.3};
   hw.set_state(start);
 
-  LoadedController hold = LoadedController::load("hold", {PURKINJE_TEST_PLUGIN_DIR});
+  LoadedController plugin = LoadedController::load(GetParam().name, {PURKINJE_TEST_PLUGIN_DIR});
   ControllerConfig config;
   config.dof = names.size();
   config.period_s = 1.0 / kRateHz;
   config.joint_names = names;
   config.effort_limit_nm = limits;
-  hold.configure(config);
+  plugin.configure(config);
 
   auto ring = std::make_unique<TelemetryRing>();
   const std::string csv = (std::filesystem::temp_directory_path() /
@@ -96,7 +119,7 @@ TEST(RtPath, LoopWithHoldPluginAndLoggerAllocatesNothing) {
 
   ControlLoop loop(hw, {kRateHz, ClockMode::kLockstep});
   loop.set_telemetry(ring.get());
-  ASSERT_TRUE(loop.set_controller(&hold.controller()));
+  ASSERT_TRUE(loop.set_controller(&plugin.controller()));
 
   std::uint64_t allocations = 0;
   Status status;
@@ -108,7 +131,7 @@ TEST(RtPath, LoopWithHoldPluginAndLoggerAllocatesNothing) {
   ASSERT_TRUE(status) << status.message;
   EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(loop.ticks_done(), kTicks);
-  EXPECT_EQ(hw.last_command().mode, CommandMode::kTorque);
+  EXPECT_EQ(hw.last_command().mode, GetParam().mode);
 
   logger.stop();
   EXPECT_EQ(loop.telemetry_dropped(), 0u);  // 5000 rows fit the ring whatever the logger does
@@ -116,8 +139,13 @@ TEST(RtPath, LoopWithHoldPluginAndLoggerAllocatesNothing) {
   std::filesystem::remove(csv);
 }
 
+INSTANTIATE_TEST_SUITE_P(Shipped, RtPath,
+                         ::testing::Values(Plugin{"hold", CommandMode::kTorque}, Plugin{"position", CommandMode::kPosition},
+                                           Plugin{"factory", CommandMode::kPosition}),
+                         [](const ::testing::TestParamInfo<Plugin>& info) { return std::string(info.param.name); });
+
 // The control for the test above: an allocation inside a tick is seen.
-TEST(RtPath, AllocationInsideATickIsCaught) {
+TEST(RtPathControl, AllocationInsideATickIsCaught) {
   struct Allocating final : TickObserver {
     void on_tick(const TickRecord&) noexcept override {
       auto* p = new (std::nothrow) double[4];
@@ -133,7 +161,7 @@ TEST(RtPath, AllocationInsideATickIsCaught) {
   EXPECT_EQ(guard.allocations(), 10u);
 }
 
-TEST(RtPath, WallClockLoopAllocatesNothing) {
+TEST(RtPathControl, WallClockLoopAllocatesNothing) {
   hal::MockHardware hw(2, {"a", "b"}, JointVector{}, false, {CommandMode::kPosition}, 0.002);
   ControlLoop loop(hw, {500.0, ClockMode::kWallClock});
   AllocationGuard guard;
