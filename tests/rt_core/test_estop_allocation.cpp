@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "alloc_guard.hpp"
+#include "baxter_mock.hpp"
 #include "purkinje/control_loop.hpp"
 #include "purkinje/hal/mock_hardware.hpp"
 #include "purkinje/plugin_loader.hpp"
@@ -14,21 +15,12 @@ namespace purkinje {
 namespace {
 
 TEST(EStopRtPath, LatchingAndHoldingAllocateNothing) {
-  constexpr double kRateHz = 500.0;
-  const std::vector<std::string> names = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
-  const JointVector limits_nm = {50, 50, 50, 50, 15, 15, 15};  // Baxter's joint effort limits
-  hal::MockHardware hw(names.size(), names, limits_nm, true, {CommandMode::kPosition, CommandMode::kTorque},
-                       1.0 / kRateHz);
+  hal::MockHardware hw = test::make_baxter_mock();
   LoadedController hold = LoadedController::load("hold", {PURKINJE_TEST_PLUGIN_DIR});
   LoadedController position = LoadedController::load("position", {PURKINJE_TEST_PLUGIN_DIR});
-  ControllerConfig config;
-  config.dof = names.size();
-  config.period_s = 1.0 / kRateHz;
-  config.joint_names = names;
-  config.effort_limit_nm = limits_nm;
-  hold.configure(config);
-  position.configure(config);
-  ControlLoop loop(hw, {kRateHz, ClockMode::kLockstep});
+  hold.configure(test::baxter_controller_config());
+  position.configure(test::baxter_controller_config());
+  ControlLoop loop(hw, {test::kBaxterRateHz, ClockMode::kLockstep});
   loop.set_command_guard({1000.0, true});
   ASSERT_TRUE(loop.set_controller(&hold.controller()));
   ASSERT_TRUE(loop.run_ticks(10));

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "alloc_guard.hpp"
+#include "baxter_mock.hpp"
 #include "purkinje/control_loop.hpp"
 #include "purkinje/hal/mock_hardware.hpp"
 #include "purkinje/plugin_loader.hpp"
@@ -92,32 +93,23 @@ void PrintTo(const Plugin& p, std::ostream* os) { *os << p.name; }
 class RtPath : public ::testing::TestWithParam<Plugin> {};
 
 TEST_P(RtPath, LoopWithPluginAndLoggerAllocatesNothing) {
-  constexpr double kRateHz = 500.0;
   constexpr std::uint64_t kTicks = 5000;
-  const std::vector<std::string> names = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
-  const JointVector limits = {50, 50, 50, 50, 15, 15, 15};
-  hal::MockHardware hw(names.size(), names, limits, true, {CommandMode::kPosition, CommandMode::kTorque},
-                       1.0 / kRateHz);
+  hal::MockHardware hw = test::make_baxter_mock();
   JointState start;
   start.position_rad = {0.1, -0.5, 0.0, 1.2, 0.0, 0.6, 0.0};
   start.velocity_rad_s = {0.2, 0.0, 0.0, 0.0, 0.0, 0.0, -0.3};
   hw.set_state(start);
 
   LoadedController plugin = LoadedController::load(GetParam().name, {PURKINJE_TEST_PLUGIN_DIR});
-  ControllerConfig config;
-  config.dof = names.size();
-  config.period_s = 1.0 / kRateHz;
-  config.joint_names = names;
-  config.effort_limit_nm = limits;
-  plugin.configure(config);
+  plugin.configure(test::baxter_controller_config());
 
   auto ring = std::make_unique<TelemetryRing>();
   const std::string csv = (std::filesystem::temp_directory_path() /
                            ("purkinje_rt_alloc_" + std::to_string(::getpid()) + ".csv")).string();
-  TelemetryLogger logger(*ring, csv, names);
+  TelemetryLogger logger(*ring, csv, test::kBaxterJoints);
   logger.start();
 
-  ControlLoop loop(hw, {kRateHz, ClockMode::kLockstep});
+  ControlLoop loop(hw, {test::kBaxterRateHz, ClockMode::kLockstep});
   loop.set_telemetry(ring.get());
   ASSERT_TRUE(loop.set_controller(&plugin.controller()));
 
