@@ -36,6 +36,11 @@ void CerebellarController::configure(const ControllerConfig& config) {
   worker_.reset();  // configured again: the old step's thread stops before anything it touches changes
   settings_ = read_settings(config);
   const CerebellarSettings& s = settings_;
+  // Before the network is built: a refusal costs nothing.
+  const unsigned cpus = usable_cpus();
+  if (s.pipeline == PipelineMode::kAlways && cpus < 2)
+    throw std::runtime_error("cerebellar: pipeline: always needs 2 CPUs, and this process may use " +
+                             std::to_string(cpus) + " (its affinity mask); use pipeline: auto or never");
   dof_ = config.dof;
   effort_limit_nm_ = config.effort_limit_nm;
   seed_ = config.seed;
@@ -54,10 +59,6 @@ void CerebellarController::configure(const ControllerConfig& config) {
   decoded_nm_.assign(s.shape.joints, 0.0);
   dcn_raster_ = std::make_shared<DcnRaster>(config.params, s.shape.pc_count());
 
-  const unsigned cpus = usable_cpus();
-  if (s.pipeline == PipelineMode::kAlways && cpus < 2)
-    throw std::runtime_error("cerebellar: pipeline: always needs 2 CPUs, and this process may use " +
-                             std::to_string(cpus) + " (its affinity mask); use pipeline: auto or never");
   const bool pipelined = s.pipeline == PipelineMode::kAlways ||
                          (s.pipeline == PipelineMode::kAuto && cpus >= 2 && s.efferent_delay_steps >= 1);
   // Pipelined, a step's torque is read one tick after it was computed: that tick is part of the delay.
@@ -77,9 +78,10 @@ Status CerebellarController::activate(const JointState& state, const JointComman
   cause_qdot_.fill(zero);
   // Bumpless: the torques already on their way are the last command's; after a position-mode
   // controller, the torque the springs carry now (what that controller's motors were applying).
-  efferent_.fill(last_command.mode == CommandMode::kTorque ? last_command.torque_nm : state.effort_nm);
+  const JointVector& in_flight_nm = last_command.mode == CommandMode::kTorque ? last_command.torque_nm : state.effort_nm;
+  efferent_.fill(in_flight_nm);
   // Pipelined, the first update pushes this before any step has run: the same torque again.
-  if (worker_) network_torque_nm_ = last_command.mode == CommandMode::kTorque ? last_command.torque_nm : state.effort_nm;
+  if (worker_) network_torque_nm_ = in_flight_nm;
   network_->reset_activity();
   decoder_.reset();
   return Status::ok();
