@@ -140,8 +140,12 @@ std::vector<StageOutcome> run_stages(const Plan& plan, const std::string& progra
   std::map<pid_t, std::size_t> running;
   // jobs > 1: each running stage holds a slot, and a slot is a CPU.
   const std::vector<int> cpus = usable_cpu_ids();
-  std::vector<bool> slot_busy(static_cast<std::size_t>(jobs), false);
   std::map<pid_t, std::size_t> slot_of;
+  const auto free_slot = [&] {
+    std::size_t slot = 0;
+    while (std::any_of(slot_of.begin(), slot_of.end(), [&](const auto& held) { return held.second == slot; })) ++slot;
+    return slot;
+  };
   std::vector<std::chrono::steady_clock::time_point> started(n);
   std::uint64_t finished_trials = 0;
   std::size_t finished = 0;
@@ -180,7 +184,7 @@ std::vector<StageOutcome> run_stages(const Plan& plan, const std::string& progra
       if (dep < n && state[dep] != State::kDone) continue;
       std::vector<std::string> args = {"run", (fs::path(dirs[i]) / "task.yaml").string(), "--out", dirs[i], "--telemetry",
                                        s.telemetry_trials.empty() ? "none" : join(s.telemetry_trials)};
-      const std::size_t slot = static_cast<std::size_t>(std::find(slot_busy.begin(), slot_busy.end(), false) - slot_busy.begin());
+      const std::size_t slot = free_slot();
       const int cpu = jobs > 1 && !cpus.empty() ? cpus[slot % cpus.size()] : -1;
       const pid_t pid = spawn(program, args, out[i].log, cpu);
       started[i] = std::chrono::steady_clock::now();
@@ -192,7 +196,6 @@ std::vector<StageOutcome> run_stages(const Plan& plan, const std::string& progra
       }
       running[pid] = i;
       slot_of[pid] = slot;
-      slot_busy[slot] = true;
       state[i] = State::kRunning;
     }
     int status = 0;
@@ -200,7 +203,6 @@ std::vector<StageOutcome> run_stages(const Plan& plan, const std::string& progra
     if (pid > 0 && running.count(pid) != 0) {
       const std::size_t i = running[pid];
       running.erase(pid);
-      slot_busy[slot_of[pid]] = false;
       slot_of.erase(pid);
       state[i] = State::kDone;
       ++finished;
