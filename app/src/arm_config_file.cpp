@@ -52,6 +52,7 @@ sim::ArmConfig load_arm_config(const std::string& path) {
     spring->reject_unknown_keys();
   }
   arm.integrator_accuracy = root.number("integrator_accuracy", arm.integrator_accuracy, 1e-12, 1e-1);
+  arm.integrator_max_step_s = root.number("integrator_max_step_s", arm.integrator_max_step_s, 1e-6, 1.0);
   root.reject_unknown_keys();
   return arm;
 }

@@ -27,28 +27,36 @@ int bench_sim(const std::string& arm_file, double seconds, int runs, bool json) 
   } catch (const ConfigError& e) {
     return fail(2, e.what());
   }
-  const auto median_rtf = [&](CommandMode mode) {
-    std::vector<double> rtf;
-    for (int i = 0; i < runs; ++i) rtf.push_back(sim::measure_real_time_factor(arm, seconds, mode));
-    std::sort(rtf.begin(), rtf.end());
-    return rtf[rtf.size() / 2];
+  // The realization count is deterministic: any run's will do.
+  const auto median_speed = [&](CommandMode mode) {
+    std::vector<sim::SimSpeed> speeds;
+    for (int i = 0; i < runs; ++i) speeds.push_back(sim::measure_sim_speed(arm, seconds, mode));
+    std::sort(speeds.begin(), speeds.end(),
+              [](const auto& a, const auto& b) { return a.real_time_factor < b.real_time_factor; });
+    return speeds[speeds.size() / 2];
   };
-  double torque = 0.0, position = 0.0;
+  sim::SimSpeed torque, position;
   try {
-    torque = median_rtf(CommandMode::kTorque);
-    position = median_rtf(CommandMode::kPosition);
+    torque = median_speed(CommandMode::kTorque);
+    position = median_speed(CommandMode::kPosition);
   } catch (const std::exception& e) {
     return fail(1, arm_file + ": " + e.what());
   }
   if (json) {
     JsonWriter j;
     j.begin_object().field("arm", arm_file).field("simulated_s", seconds).field("runs", runs);
-    j.field("torque_real_time_factor", torque).field("position_real_time_factor", position).end_object();
+    j.field("torque_real_time_factor", torque.real_time_factor)
+        .field("position_real_time_factor", position.real_time_factor)
+        .field("torque_realizations_per_period", torque.realizations_per_period)
+        .field("position_realizations_per_period", position.realizations_per_period)
+        .end_object();
     std::fputs(j.str().c_str(), stdout);
   } else {
     std::printf("simulated arm (%s), median of %d runs of %.3g s simulated:\n", arm_file.c_str(), runs, seconds);
-    std::printf("  torque mode:   %6.1fx real time\n", torque);
-    std::printf("  position mode: %6.1fx real time\n", position);
+    std::printf("  torque mode:   %6.1fx real time, %5.2f realizations per period\n", torque.real_time_factor,
+                torque.realizations_per_period);
+    std::printf("  position mode: %6.1fx real time, %5.2f realizations per period\n", position.real_time_factor,
+                position.realizations_per_period);
   }
   return 0;
 }

@@ -35,5 +35,8 @@ s1_assist_spring:
   offset_nm: 37.3
   slope_nm_per_rad: 24.3
 
-# Simbody integrator accuracy (relative); 1e-4 runs about 17-20x real time here.
+# Simbody integrator accuracy (relative). The step is capped because the hand on its SEA
+# damper is a stiff mode (about -2,900/s): uncapped, RK-Merson finds its stability edge near
+# 1.2 ms by failing 13 % of its steps; at 1 ms it takes exactly two steps a period, none failed.
 integrator_accuracy: 1.0e-4
+integrator_max_step_s: 1.0e-3

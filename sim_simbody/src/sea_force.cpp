@@ -30,9 +30,18 @@ double block_depth_m(const Block& block, const Vec3& p_ee, Vec3& normal) {
 double spring_torque_nm(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s,
                         std::size_t j) {
   if (!in.has_rotor(j)) return in.motor_torque_nm[j];
-  const SimTK::Vector& q = s.getQ(bodies.matter_index);
-  const double deflection = q[bodies.rotor_qu[j]] - q[bodies.link_qu[j]];
+  const double deflection = bodies.rotor_angle_rad(s, j) - s.getQ(bodies.matter_index)[bodies.link_qu[j]];
   return in.sea[j].stiffness_nm_per_rad * deflection;
+}
+
+double rotor_kinetic_energy_j(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s) {
+  double energy_j = 0.0;
+  for (std::size_t j = 0; j < in.dof; ++j) {
+    if (!in.has_rotor(j)) continue;
+    const double rate = bodies.rotor_rate_rad_s(s, j);
+    energy_j += 0.5 * in.sea[j].rotor_inertia_kgm2 * rate * rate;
+  }
+  return energy_j;
 }
 
 Vec3 block_force_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s) {
@@ -53,9 +62,19 @@ void ArmBodies::index_coordinates(const SimTK::SimbodyMatterSubsystem& matter, c
     link_qu[j] = links[j].getFirstQIndex(s);
     // One index serves q and u only while every Pin's q and u slots coincide.
     if (links[j].getFirstUIndex(s) != link_qu[j]) throw std::logic_error("ArmBodies: link q/u indices differ");
-    if (rotors[j].isEmptyHandle()) continue;
-    rotor_qu[j] = rotors[j].getFirstQIndex(s);
-    if (rotors[j].getFirstUIndex(s) != rotor_qu[j]) throw std::logic_error("ArmBodies: rotor q/u indices differ");
+  }
+}
+
+void SeaForce::realizeTopology(SimTK::State& s) const {
+  int count = 0;
+  for (std::size_t j = 0; j < in_->dof; ++j) {
+    bodies_->rotor_z[j] = in_->has_rotor(j) ? 2 * count++ : -1;
+  }
+  bodies_->force_index = forces_->getMySubsystemIndex();
+  if (count == 0) return;
+  const SimTK::ZIndex first = forces_->allocateZ(s, SimTK::Vector(2 * count, 0.0));
+  for (std::size_t j = 0; j < in_->dof; ++j) {
+    if (bodies_->rotor_z[j] >= 0) bodies_->rotor_z[j] += first;
   }
 }
 
@@ -66,17 +85,20 @@ void SeaForce::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec
   const ArmBodies& b = *bodies_;
   const SimTK::Vector& q_all = s.getQ(b.matter_index);
   const SimTK::Vector& u_all = s.getU(b.matter_index);
+  const SimTK::Vector& z = s.getZ(b.force_index);
+  SimTK::Vector& zdot = s.updZDot(b.force_index);
   for (std::size_t j = 0; j < in.dof; ++j) {
     const int l = b.link_qu[j];
     const double q = q_all[l];
     const double qdot = u_all[l];
     double link_torque = -in.link_damping_nms_per_rad[j] * qdot;
     if (in.has_rotor(j)) {
-      const int r = b.rotor_qu[j];
-      const double sea_torque = in.sea[j].stiffness_nm_per_rad * (q_all[r] - q) +
-                                in.sea[j].damping_nms_per_rad * (u_all[r] - qdot);
+      const int r = b.rotor_z[j];
+      const double sea_torque = in.sea[j].stiffness_nm_per_rad * (z[r] - q) +
+                                in.sea[j].damping_nms_per_rad * (z[r + 1] - qdot);
       link_torque += sea_torque;
-      mobility_forces[r] += in.motor_torque_nm[j] - sea_torque;
+      zdot[r] = z[r + 1];
+      zdot[r + 1] = (in.motor_torque_nm[j] - sea_torque) / in.sea[j].rotor_inertia_kgm2;
     } else {
       link_torque += in.motor_torque_nm[j];
     }
@@ -109,7 +131,7 @@ SimTK::Real SeaForce::calcPotentialEnergy(const SimTK::State& s) const {
   for (std::size_t j = 0; j < in.dof; ++j) {
     const double q = b.links[j].getOneQ(s, 0);
     if (in.has_rotor(j)) {
-      const double deflection = b.rotors[j].getOneQ(s, 0) - q;
+      const double deflection = b.rotor_angle_rad(s, j) - q;
       energy_j += 0.5 * in.sea[j].stiffness_nm_per_rad * deflection * deflection;
     }
     if (static_cast<int>(j) == in.assist_index) {

@@ -1,6 +1,9 @@
 // The forces SimbodyArm adds to the rigid arm, as one Simbody custom force: each series
 // elastic actuator (spring + damper between rotor and link, motor torque on the rotor),
-// URDF link damping, the S1 assist spring, and the end-effector perturbations.
+// URDF link damping, the S1 assist spring, and the end-effector perturbations. The
+// rotors are this force's own state: Spong's reduced flexible-joint model, where a rotor
+// turns on a ground-fixed axis and its spin is its only kinetic energy, so a rotor is
+// J_r * rotor_accel = motor - sea: two auxiliary (z) states, not a Simbody body.
 #pragma once
 
 #include <array>
@@ -32,13 +35,22 @@ struct ActuatorInputs {
 
 struct ArmBodies {
   std::vector<SimTK::MobilizedBody::Pin> links;
-  std::vector<SimTK::MobilizedBody::Pin> rotors;  // empty handle where the joint is rigid
-  SimTK::Vec3 tool_point;                         // on links.back()
+  SimTK::Vec3 tool_point;  // on links.back()
   // Each joint's q/u slot in the matter subsystem, read directly: getOneQ costs ~340 instructions a call.
   SimTK::SubsystemIndex matter_index;
-  std::array<int, kMaxJoints> link_qu{}, rotor_qu{};  // Pin: one q and one u, same index
+  std::array<int, kMaxJoints> link_qu{};  // Pin: one q and one u, same index
+  // Rotor j's angle is z[rotor_z[j]] and its rate z[rotor_z[j] + 1] of the force subsystem; -1: rigid.
+  SimTK::SubsystemIndex force_index;
+  std::array<int, kMaxJoints> rotor_z{};
 
   void index_coordinates(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s);
+  double rotor_angle_rad(const SimTK::State& s, std::size_t j) const { return s.getZ(force_index)[rotor_z[j]]; }
+  double rotor_rate_rad_s(const SimTK::State& s, std::size_t j) const { return s.getZ(force_index)[rotor_z[j] + 1]; }
+  void set_rotor(SimTK::State& s, std::size_t j, double angle_rad, double rate_rad_s) const {
+    SimTK::Vector& z = s.updZ(force_index);
+    z[rotor_z[j]] = angle_rad;
+    z[rotor_z[j] + 1] = rate_rad_s;
+  }
 };
 
 // Spring (k only) torque a SEA's torque sensor reports, from a realized-Position state.
@@ -48,10 +60,16 @@ double spring_torque_nm(const ActuatorInputs& in, const ArmBodies& bodies, const
 // The block's force on the end effector (zero when clear of it); needs Stage::Velocity.
 SimTK::Vec3 block_force_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s);
 
+// The rotors' kinetic energy, which Simbody's system energy does not hold (they are z states).
+double rotor_kinetic_energy_j(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s);
+
 class SeaForce final : public SimTK::Force::Custom::Implementation {
  public:
-  SeaForce(const ActuatorInputs* inputs, const ArmBodies* bodies) : in_(inputs), bodies_(bodies) {}
+  // realizeTopology fills bodies->force_index and rotor_z: the layout of the z it allocates.
+  SeaForce(const ActuatorInputs* inputs, ArmBodies* bodies, const SimTK::GeneralForceSubsystem* forces)
+      : in_(inputs), bodies_(bodies), forces_(forces) {}
 
+  void realizeTopology(SimTK::State& s) const override;
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                  SimTK::Vector_<SimTK::Vec3>& particle_forces,
                  SimTK::Vector& mobility_forces) const override;
@@ -59,7 +77,8 @@ class SeaForce final : public SimTK::Force::Custom::Implementation {
 
  private:
   const ActuatorInputs* in_;
-  const ArmBodies* bodies_;
+  ArmBodies* bodies_;
+  const SimTK::GeneralForceSubsystem* forces_;
 };
 
 }  // namespace purkinje::sim::detail

@@ -8,9 +8,9 @@
 
 namespace purkinje::sim {
 
-double measure_real_time_factor(const ArmConfig& config, double simulated_s, CommandMode mode) {
+SimSpeed measure_sim_speed(const ArmConfig& config, double simulated_s, CommandMode mode) {
   if (mode != CommandMode::kTorque && mode != CommandMode::kPosition) {
-    throw std::invalid_argument("measure_real_time_factor: mode must be torque or position");
+    throw std::invalid_argument("measure_sim_speed: mode must be torque or position");
   }
   SimbodyArm arm(config);
   JointState state;
@@ -23,6 +23,7 @@ double measure_real_time_factor(const ArmConfig& config, double simulated_s, Com
   // 0.5 Hz, 0.1 rad / 2 N m: enough motion to exercise the springs, inside every limit.
   constexpr double kFrequency_hz = 0.5;
   const auto steps = static_cast<long>(std::ceil(simulated_s / config.control_period_s));
+  const std::uint64_t realizations_before = arm.realizations();
   const auto start = std::chrono::steady_clock::now();
   for (long k = 0; k < steps; ++k) {
     const double wave = std::sin(2.0 * M_PI * kFrequency_hz * k * config.control_period_s);
@@ -30,10 +31,13 @@ double measure_real_time_factor(const ArmConfig& config, double simulated_s, Com
       cmd.position_rad[j] = q0[j] + 0.1 * wave;
       cmd.torque_nm[j] = hold[j] + 2.0 * wave;
     }
-    if (!arm.write(cmd)) throw std::runtime_error("measure_real_time_factor: write failed");
+    if (!arm.write(cmd)) throw std::runtime_error("measure_sim_speed: write failed");
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return static_cast<double>(steps) * config.control_period_s / wall_s;
+  SimSpeed speed;
+  speed.real_time_factor = static_cast<double>(steps) * config.control_period_s / wall_s;
+  speed.realizations_per_period = static_cast<double>(arm.realizations() - realizations_before) / steps;
+  return speed;
 }
 
 }  // namespace purkinje::sim

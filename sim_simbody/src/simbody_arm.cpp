@@ -15,13 +15,6 @@ using SimTK::Vec3;
 
 namespace {
 
-// A 1 kg spinning disc on the rotor's axis: only its axial inertia J_r matters, since
-// the rotor turns on a pin to Ground (Spong's reduced flexible-joint model: the rotor's
-// own spin is its only kinetic energy, gyroscopic coupling to the links neglected).
-SimTK::MassProperties rotor_mass_properties(double inertia_kgm2) {
-  return SimTK::MassProperties(1.0, Vec3(0.0), SimTK::Inertia(inertia_kgm2));
-}
-
 // The rod is "massless-ish": the point mass sits at its end; the tiny inertia only keeps
 // Simbody's ball joint well posed.
 SimTK::MassProperties payload_mass_properties(const Payload& p) {
@@ -87,39 +80,28 @@ struct Plant {
   std::unique_ptr<SimTK::Integrator> integrator;
 
   Plant(const Chain& chain, const detail::ActuatorInputs& inputs, const std::optional<Guide>& guide,
-        const std::optional<Payload>& pay, double accuracy, const std::string& integrator_name) {
-    SimTK::Force::Gravity gravity(forces, matter, -SimTK::ZAxis, kGravity_m_s2);
+        const std::optional<Payload>& pay, const ArmConfig& config) {
+    SimTK::Force::Gravity(forces, matter, -SimTK::ZAxis, kGravity_m_s2);
     bodies.links = detail::add_chain(matter, chain);
     bodies.tool_point = detail::to_vec3(chain.tool_offset_m);
-    bodies.rotors.resize(chain.joints.size());
-    for (std::size_t j = 0; j < chain.joints.size(); ++j) {
-      if (!inputs.has_rotor(j)) continue;
-      // Coaxial with the joint as placed at q = 0; only angles matter to the force.
-      bodies.rotors[j] = SimTK::MobilizedBody::Pin(
-          matter.Ground(), SimTK::Transform(),
-          SimTK::Body::Rigid(rotor_mass_properties(inputs.sea[j].rotor_inertia_kgm2)),
-          SimTK::Transform());
-    }
-    // A rotor's mass centre sits on its ground-fixed axis: gravity can do nothing to it.
-    for (const auto& rotor : bodies.rotors)
-      if (!rotor.isEmptyHandle()) gravity.setDefaultBodyIsExcluded(rotor, true);
     if (pay) {
       payload = SimTK::MobilizedBody::Ball(bodies.links.back(), SimTK::Transform(bodies.tool_point),
                                            SimTK::Body::Rigid(payload_mass_properties(*pay)),
                                            SimTK::Transform());
     }
-    SimTK::Force::Custom(forces, new detail::SeaForce(&inputs, &bodies));
+    SimTK::Force::Custom(forces, new detail::SeaForce(&inputs, &bodies, &forces));
     SimTK::Force::Custom(forces, new GuideForce(&guide, &inputs, &bodies));
     system.realizeTopology();
     bodies.index_coordinates(matter, system.getDefaultState());
     // RK-Merson: at tight accuracy it holds energy where SemiExplicitEuler2 drifts and
     // crawls (measured on the SEA pendulum: 20x faster at 1e-6, drift 1e-5 vs 4e-4).
-    if (integrator_name == "semi_explicit_euler2") {
+    if (config.integrator == "semi_explicit_euler2") {
       integrator = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
     } else {
       integrator = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
     }
-    integrator->setAccuracy(accuracy);
+    integrator->setAccuracy(config.integrator_accuracy);
+    integrator->setMaximumStepSize(config.integrator_max_step_s);
     // Steps end exactly on each control boundary: no interpolated states, none past it.
     integrator->setAllowInterpolation(false);
   }
@@ -156,7 +138,7 @@ struct SimbodyArm::Impl {
         model(chain, c.s1_assist),
         dof(chain.joints.size()) {
     validate_and_fill();
-    plant = std::make_unique<Plant>(chain, inputs, guide, payload, config.integrator_accuracy, config.integrator);
+    plant = std::make_unique<Plant>(chain, inputs, guide, payload, config);
     JointVector q0{};
     for (std::size_t j = 0; j < config.initial_position_rad.size(); ++j) q0[j] = config.initial_position_rad[j];
     reset(q0);
@@ -168,6 +150,9 @@ struct SimbodyArm::Impl {
     }
     if (!(config.integrator_accuracy > 0.0 && config.integrator_accuracy < 1.0)) {
       throw std::invalid_argument("ArmConfig.integrator_accuracy must be in (0, 1)");
+    }
+    if (!(config.integrator_max_step_s > 0.0)) {
+      throw std::invalid_argument("ArmConfig.integrator_max_step_s must be > 0 s");
     }
     if (config.integrator != "rk_merson" && config.integrator != "semi_explicit_euler2") {
       throw std::invalid_argument("ArmConfig.integrator must be \"rk_merson\" or \"semi_explicit_euler2\", got \"" +
@@ -256,10 +241,7 @@ struct SimbodyArm::Impl {
       plant->bodies.links[j].setOneQ(s, 0, q[j]);
       plant->bodies.links[j].setOneU(s, 0, 0.0);
       inputs.motor_torque_nm[j] = std::clamp(hold[j], -effort_limit_nm[j], effort_limit_nm[j]);
-      if (inputs.has_rotor(j)) {
-        plant->bodies.rotors[j].setOneQ(s, 0, q[j] + hold[j] / inputs.sea[j].stiffness_nm_per_rad);
-        plant->bodies.rotors[j].setOneU(s, 0, 0.0);
-      }
+      if (inputs.has_rotor(j)) plant->bodies.set_rotor(s, j, q[j] + hold[j] / inputs.sea[j].stiffness_nm_per_rad, 0.0);
     }
     hang_payload(s);
     pid_integral.fill(0.0);
@@ -269,15 +251,14 @@ struct SimbodyArm::Impl {
   void rebuild() {
     const SimTK::State old = state();
     const auto old_plant = std::move(plant);
-    plant = std::make_unique<Plant>(chain, inputs, guide, payload, config.integrator_accuracy, config.integrator);
+    plant = std::make_unique<Plant>(chain, inputs, guide, payload, config);
     SimTK::State s = plant->system.getDefaultState();
     s.setTime(old.getTime());
     for (std::size_t j = 0; j < dof; ++j) {
       plant->bodies.links[j].setOneQ(s, 0, old_plant->bodies.links[j].getOneQ(old, 0));
       plant->bodies.links[j].setOneU(s, 0, old_plant->bodies.links[j].getOneU(old, 0));
       if (inputs.has_rotor(j)) {
-        plant->bodies.rotors[j].setOneQ(s, 0, old_plant->bodies.rotors[j].getOneQ(old, 0));
-        plant->bodies.rotors[j].setOneU(s, 0, old_plant->bodies.rotors[j].getOneU(old, 0));
+        plant->bodies.set_rotor(s, j, old_plant->bodies.rotor_angle_rad(old, j), old_plant->bodies.rotor_rate_rad_s(old, j));
       }
     }
     hang_payload(s);
@@ -457,7 +438,7 @@ JointVector SimbodyArm::rotor_position_rad() const noexcept {
   const Impl& m = *impl_;
   JointVector r{};
   for (std::size_t j = 0; j < m.dof; ++j) {
-    r[j] = m.inputs.has_rotor(j) ? m.plant->bodies.rotors[j].getOneQ(m.state(), 0)
+    r[j] = m.inputs.has_rotor(j) ? m.plant->bodies.rotor_angle_rad(m.state(), j)
                                  : m.plant->bodies.links[j].getOneQ(m.state(), 0);
   }
   return r;
@@ -468,7 +449,11 @@ JointVector SimbodyArm::motor_torque_nm() const noexcept { return impl_->inputs.
 double SimbodyArm::mechanical_energy_j() const {
   SimTK::State s = impl_->state();
   impl_->plant->system.realize(s, SimTK::Stage::Dynamics);
-  return impl_->plant->system.calcEnergy(s);
+  return impl_->plant->system.calcEnergy(s) + detail::rotor_kinetic_energy_j(impl_->inputs, impl_->plant->bodies, s);
+}
+
+std::uint64_t SimbodyArm::realizations() const noexcept {
+  return static_cast<std::uint64_t>(impl_->plant->integrator->getNumRealizations());
 }
 
 const ArmModel& SimbodyArm::model() const noexcept { return impl_->model; }

@@ -77,6 +77,7 @@ TEST(TaskConfig, CircleReadsThePapersSetUp) {
   EXPECT_FALSE(task.arm.gravity_compensation_in_torque_mode);
   EXPECT_TRUE(task.arm.s1_assist.enabled);
   EXPECT_EQ(task.arm.control_period_s, 0.002);
+  EXPECT_EQ(task.arm.integrator_max_step_s, 1e-3);
 }
 
 TEST(TaskConfig, SwitchingDefaultsAreHoldAndLibfrankasTorqueRate) {
@@ -349,16 +350,28 @@ TEST(TaskConfigBadInput, ControllerParameterMappingIsNotAValue) {
                     "got a mapping");
 }
 
-TEST(TaskConfigBadInput, ArmFileWithTheWrongNumberOfSpringsIsNamed) {
+// Loads circle.yaml with the shipped arm file edited (`from` -> `to`); the error must name the
+// arm file, the line holding `to` and `column`, then `message`.
+void expect_arm_file_error(const std::string& from, const std::string& to, int column, const std::string& message) {
   TempDir dir;
   std::string arm = read_text(kTasks + "../arm/baxter_left.yaml");
   arm.replace(arm.find("urdf: ../"), 9, "urdf: " + kTasks + "../../config/");
-  arm.replace(arm.find("[843, 843, 843, 843, 250, 250, 250]"), 35, "[843, 843, 843, 843, 250, 250]");
+  ASSERT_NE(arm.find(from), std::string::npos) << from;
+  arm.replace(arm.find(from), from.size(), to);
   const std::string arm_path = dir.write("arm.yaml", arm);
   const std::string path = circle_with(dir, "arm: " + kTasks + "../arm/baxter_left.yaml", "arm: " + arm_path);
-  EXPECT_EQ(load_error(path), arm_path + ":" + std::to_string(line_of(arm_path, "stiffness_nm_per_rad")) +
-                                  ":25: sea.stiffness_nm_per_rad: expected a list of 7 numbers in [1, 1e+06], got a "
-                                  "list of 6");
+  EXPECT_EQ(load_error(path),
+            arm_path + ":" + std::to_string(line_of(arm_path, to)) + ":" + std::to_string(column) + ": " + message);
+}
+
+TEST(TaskConfigBadInput, ArmFileWithTheWrongNumberOfSpringsIsNamed) {
+  expect_arm_file_error("[843, 843, 843, 843, 250, 250, 250]", "[843, 843, 843, 843, 250, 250]", 25,
+                        "sea.stiffness_nm_per_rad: expected a list of 7 numbers in [1, 1e+06], got a list of 6");
+}
+
+TEST(TaskConfigBadInput, ArmFileWithANonPositiveStepCapIsNamed) {
+  expect_arm_file_error("integrator_max_step_s: 1.0e-3", "integrator_max_step_s: 0", 24,
+                        "integrator_max_step_s: expected a number in [1e-06, 1], got '0'");
 }
 
 }  // namespace

@@ -38,6 +38,39 @@ TEST(Lockstep, EachWriteAdvancesExactlyOnePeriod) {
   }
 }
 
+// RK-Merson evaluates the equations 5 times a step. Capped at 1 ms, a 2 ms period is two
+// steps, below the stiff hand mode's stability edge (~1.2 ms), where uncapped steps fail
+// (11.05 evaluations a period, measured): at most one failed step in 50 periods here.
+TEST(Lockstep, CappedStepsMakeAPeriodTwoMersonSteps) {
+  SimbodyArm arm(test::baxter_config());
+  ASSERT_EQ(arm.config().integrator_max_step_s, 1e-3);
+  JointState s;
+  arm.read(s);
+  JointCommand cmd = hold_command(arm, s.position_rad);
+  const JointVector hold = cmd.torque_nm;
+  ASSERT_TRUE(arm.write(cmd));  // the first step after reset() reuses reset's own evaluation
+  const std::uint64_t before = arm.realizations();
+  constexpr int kPeriods = 500;
+  for (int k = 0; k < kPeriods; ++k) {
+    for (std::size_t j = 0; j < 7; ++j) cmd.torque_nm[j] = hold[j] + 2.0 * std::sin(2.0 * M_PI * 0.5 * k * 0.002);
+    ASSERT_TRUE(arm.write(cmd));
+  }
+  const double per_period = static_cast<double>(arm.realizations() - before) / kPeriods;
+  EXPECT_GE(per_period, 10.0);
+  EXPECT_LE(per_period, 10.1);
+}
+
+TEST(Lockstep, RejectsANonPositiveStepCap) {
+  ArmConfig c = test::baxter_config();
+  c.integrator_max_step_s = 0.0;
+  try {
+    SimbodyArm arm(c);
+    FAIL() << "a zero step cap was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "ArmConfig.integrator_max_step_s must be > 0 s");
+  }
+}
+
 TEST(Lockstep, RejectsBadCommandsWithoutStepping) {
   SimbodyArm arm(test::baxter_config());
   JointCommand none;

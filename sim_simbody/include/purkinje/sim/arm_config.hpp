@@ -65,6 +65,9 @@ struct ArmConfig {
   std::vector<double> initial_position_rad;   // empty = zero pose
   double control_period_s = 0.002;
   double integrator_accuracy = 1e-4;
+  // The stiffest mode (the hand on its SEA damper, about -2,900/s) sits at RK-Merson's
+  // stability edge near 1.2 ms: capped at 1 ms no step is rejected (measured: 13 % were).
+  double integrator_max_step_s = 1e-3;
   std::string integrator = "rk_merson";  // or "semi_explicit_euler2"
   // The app's in-process arm writes each trial's interaction forces here (empty: not written).
   std::string interaction_forces_csv;

@@ -85,6 +85,9 @@ class SimbodyArm final : public HardwareInterface {
   JointVector motor_torque_nm() const noexcept;      // last applied, after saturation
   // Kinetic + potential (gravity, springs) energy of everything simulated.
   double mechanical_energy_j() const;
+  // Evaluations of the equations of motion since the last reset or rebuild: the arm's cost
+  // in a unit that does not move with machine load.
+  std::uint64_t realizations() const noexcept;
   const ArmModel& model() const noexcept;
   const ArmConfig& config() const noexcept;
 
