@@ -268,7 +268,9 @@ struct SimbodyArm::Impl {
   // Holds the motor torques over one sub-period and integrates exactly to its end.
   void step(double boundary_s) {
     SimTK::Integrator& integ = *plant->integrator;
-    // The torque changed: the integrator must not reuse derivatives computed before.
+    // The torque lives outside the State, so Simbody cannot see it change: drop whatever was
+    // realized with the old one (after reset() the whole derivative) and restart the method.
+    integ.getState().invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
     integ.reinitialize(SimTK::Stage::Dynamics, false);
     while (integ.getTime() < boundary_s) {
       const auto status = integ.stepTo(boundary_s);

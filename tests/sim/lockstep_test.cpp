@@ -48,7 +48,6 @@ TEST(Lockstep, CappedStepsMakeAPeriodTwoMersonSteps) {
   arm.read(s);
   JointCommand cmd = hold_command(arm, s.position_rad);
   const JointVector hold = cmd.torque_nm;
-  ASSERT_TRUE(arm.write(cmd));  // the first step after reset() reuses reset's own evaluation
   const std::uint64_t before = arm.realizations();
   constexpr int kPeriods = 500;
   for (int k = 0; k < kPeriods; ++k) {

@@ -60,6 +60,24 @@ TEST(Pendulum, LargeAnglePeriodIsTheEllipticIntegral) {
   EXPECT_NEAR(period / expected, 1.0, 1e-4) << period << " s vs " << expected << " s";
 }
 
+// The first period after reset() integrates the commanded torque from its first stage on.
+// From rest at the bottom, tau over T gives u = tau T / (m L^2); gravity's share of that,
+// (g/L) T^2 / 6, is 1.3e-5. A stage left from reset's hold torque (0 here) would lose 8 %.
+TEST(Pendulum, FirstPeriodAfterResetIntegratesTheCommandedTorque) {
+  SimbodyArm arm(rigid_pendulum("pend_kick.urdf"));
+  arm.reset(JointVector{});
+  JointCommand kick;
+  kick.mode = CommandMode::kTorque;
+  kick.dof = 1;
+  kick.torque_nm[0] = 1.0;
+  ASSERT_TRUE(arm.write(kick));
+  JointState s;
+  arm.read(s);
+  const double accel_rad_s2 = kick.torque_nm[0] / (kM * kL * kL), period_s = 0.002;
+  EXPECT_NEAR(s.velocity_rad_s[0] / (accel_rad_s2 * period_s), 1.0, 1e-4);
+  EXPECT_NEAR(s.position_rad[0] / (0.5 * accel_rad_s2 * period_s * period_s), 1.0, 1e-4);
+}
+
 TEST(Pendulum, SeaPendulumConservesEnergyWithoutDamping) {
   ArmConfig c = test::pendulum_config(test::write_urdf("pend_energy.urdf", test::pendulum_urdf({kM, kL, 0.0, 50.0})));
   c.sea = {SeaParams{843.0, 0.05, 0.0}};  // Baxter shoulder spring, no damper
