@@ -1,7 +1,10 @@
 #include "sea_force.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "simbody_chain.hpp"
 
 namespace purkinje::sim::detail {
 
@@ -9,11 +12,9 @@ using SimTK::Vec3;
 
 namespace {
 
-Vec3 v3(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
-
 // The band pulls only when stretched past its rest length (a band goes slack).
 double band_stretch_m(const ElasticBand& band, const Vec3& p_ee, Vec3& direction) {
-  const Vec3 d = p_ee - v3(band.anchor_m);
+  const Vec3 d = p_ee - to_vec3(band.anchor_m);
   const double length = d.norm();
   if (length <= band.rest_length_m || length == 0.0) return 0.0;
   direction = d / length;
@@ -21,8 +22,16 @@ double band_stretch_m(const ElasticBand& band, const Vec3& p_ee, Vec3& direction
 }
 
 double block_depth_m(const Block& block, const Vec3& p_ee, Vec3& normal) {
-  normal = SimTK::UnitVec3(v3(block.normal)).asVec3();
-  return -SimTK::dot(p_ee - v3(block.point_m), normal);
+  normal = SimTK::UnitVec3(to_vec3(block.normal)).asVec3();
+  return -SimTK::dot(p_ee - to_vec3(block.point_m), normal);
+}
+
+// The guide's hand point and velocity at trial time t: along its path in the window, at rest after.
+void guide_hand(const Guide& g, double t, Vec3& p_m, Vec3& v_m_s) {
+  const double span = g.duration_s > 0.0 ? std::clamp((t - g.start_s) / g.duration_s, 0.0, 1.0) : 1.0;
+  p_m = to_vec3(g.from_m) + span * (to_vec3(g.to_m) - to_vec3(g.from_m));
+  const bool moving = g.duration_s > 0.0 && t >= g.start_s && t < g.start_s + g.duration_s;
+  v_m_s = moving ? (to_vec3(g.to_m) - to_vec3(g.from_m)) / g.duration_s : Vec3(0.0);
 }
 
 }  // namespace
@@ -54,6 +63,18 @@ Vec3 block_force_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimT
   // A wall pushes and never pulls: clip the damper's pull when the tool leaves fast.
   const double push_n = in.block->stiffness_n_per_m * depth + in.block->damping_ns_per_m * approach_m_s;
   return push_n > 0.0 ? push_n * n : Vec3(0.0);
+}
+
+Vec3 guide_pull_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s) {
+  if (!in.guide) return Vec3(0.0);
+  const Guide& g = *in.guide;
+  const double t = s.getTime() - in.trial_start_s;
+  if (t < g.start_s || t >= g.start_s + g.duration_s) return Vec3(0.0);  // the person lets go after
+  Vec3 hand_m, hand_m_s;
+  guide_hand(g, t, hand_m, hand_m_s);
+  const auto& ee = bodies.links.back();
+  return g.stiffness_n_per_m * (hand_m - ee.findStationLocationInGround(s, bodies.tool_point)) +
+         g.damping_ns_per_m * (hand_m_s - ee.findStationVelocityInGround(s, bodies.tool_point));
 }
 
 void ArmBodies::index_coordinates(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s) {
@@ -108,20 +129,23 @@ void SeaForce::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec
     mobility_forces[l] += link_torque;
   }
 
-  if (!in.band && !in.push && !in.block) return;
   const auto& ee = b.links.back();
-  Vec3 force_n(0.0);
-  if (in.band) {
-    Vec3 direction;
-    const double stretch = band_stretch_m(*in.band, ee.findStationLocationInGround(s, b.tool_point), direction);
-    force_n -= in.band->stiffness_n_per_m * stretch * direction;
+  if (in.band || in.push || in.block) {
+    Vec3 force_n(0.0);
+    if (in.band) {
+      Vec3 direction;
+      const double stretch = band_stretch_m(*in.band, ee.findStationLocationInGround(s, b.tool_point), direction);
+      force_n -= in.band->stiffness_n_per_m * stretch * direction;
+    }
+    if (in.push) {
+      const double t = s.getTime() - in.trial_start_s;
+      if (t >= in.push->start_s && t < in.push->start_s + in.push->duration_s) force_n += to_vec3(in.push->force_n);
+    }
+    force_n += block_force_n(in, b, s);
+    ee.applyForceToBodyPoint(s, b.tool_point, force_n, body_forces);
   }
-  if (in.push) {
-    const double t = s.getTime() - in.trial_start_s;
-    if (t >= in.push->start_s && t < in.push->start_s + in.push->duration_s) force_n += v3(in.push->force_n);
-  }
-  force_n += block_force_n(in, b, s);
-  ee.applyForceToBodyPoint(s, b.tool_point, force_n, body_forces);
+  // Last and on its own, as when the guide was a Simbody force of its own: the same sums.
+  if (in.guide) ee.applyForceToBodyPoint(s, b.tool_point, guide_pull_n(in, b, s), body_forces);
 }
 
 SimTK::Real SeaForce::calcPotentialEnergy(const SimTK::State& s) const {

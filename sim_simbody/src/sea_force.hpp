@@ -1,6 +1,7 @@
 // The forces SimbodyArm adds to the rigid arm, as one Simbody custom force: each series
 // elastic actuator (spring + damper between rotor and link, motor torque on the rotor),
-// URDF link damping, the S1 assist spring, and the end-effector perturbations. The
+// URDF link damping, the S1 assist spring, and the end-effector perturbations (the guide
+// last). The
 // rotors are this force's own state: Spong's reduced flexible-joint model, where a rotor
 // turns on a ground-fixed axis and its spin is its only kinetic energy, so a rotor is
 // J_r * rotor_accel = motor - sea: two auxiliary (z) states, not a Simbody body.
@@ -28,6 +29,7 @@ struct ActuatorInputs {
   std::optional<ElasticBand> band;
   std::optional<Push> push;
   std::optional<Block> block;
+  std::optional<Guide> guide;
   double trial_start_s = 0.0;
 
   bool has_rotor(std::size_t i) const { return sea[i].stiffness_nm_per_rad > 0.0; }
@@ -59,6 +61,9 @@ double spring_torque_nm(const ActuatorInputs& in, const ArmBodies& bodies, const
 
 // The block's force on the end effector (zero when clear of it); needs Stage::Velocity.
 SimTK::Vec3 block_force_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s);
+
+// The guiding hand's pull on the end effector, only inside its window; needs Stage::Velocity.
+SimTK::Vec3 guide_pull_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s);
 
 // The rotors' kinetic energy, which Simbody's system energy does not hold (they are z states).
 double rotor_kinetic_energy_j(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s);

@@ -25,49 +25,6 @@ SimTK::MassProperties payload_mass_properties(const Payload& p) {
 
 std::string field(const std::string& name, std::size_t i) { return name + "[" + std::to_string(i) + "]"; }
 
-Vec3 v3(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
-
-// The guide's hand point and velocity at trial time t: along its path in the window, at rest after.
-void guide_hand(const Guide& g, double t, Vec3& p_m, Vec3& v_m_s) {
-  const double span = g.duration_s > 0.0 ? std::clamp((t - g.start_s) / g.duration_s, 0.0, 1.0) : 1.0;
-  p_m = v3(g.from_m) + span * (v3(g.to_m) - v3(g.from_m));
-  const bool moving = g.duration_s > 0.0 && t >= g.start_s && t < g.start_s + g.duration_s;
-  v_m_s = moving ? (v3(g.to_m) - v3(g.from_m)) / g.duration_s : Vec3(0.0);
-}
-
-// The hand's pull on the end effector: only inside the window (the person lets go after).
-Vec3 guide_pull_n(const std::optional<Guide>& g, double trial_start_s, const detail::ArmBodies& b,
-                   const SimTK::State& s) {
-  if (!g) return Vec3(0.0);
-  const double t = s.getTime() - trial_start_s;
-  if (t < g->start_s || t >= g->start_s + g->duration_s) return Vec3(0.0);
-  Vec3 hand_m, hand_m_s;
-  guide_hand(*g, t, hand_m, hand_m_s);
-  const auto& ee = b.links.back();
-  return g->stiffness_n_per_m * (hand_m - ee.findStationLocationInGround(s, b.tool_point)) +
-         g->damping_ns_per_m * (hand_m_s - ee.findStationVelocityInGround(s, b.tool_point));
-}
-
-// The guide as its own Simbody force beside SeaForce; needs Stage::Velocity.
-class GuideForce final : public SimTK::Force::Custom::Implementation {
- public:
-  GuideForce(const std::optional<Guide>* guide, const detail::ActuatorInputs* inputs, const detail::ArmBodies* bodies)
-      : guide_(guide), in_(inputs), bodies_(bodies) {}
-  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
-                 SimTK::Vector_<SimTK::Vec3>& /*particle_forces*/, SimTK::Vector& /*mobility_forces*/) const override {
-    if (!*guide_) return;
-    bodies_->links.back().applyForceToBodyPoint(s, bodies_->tool_point,
-                                                guide_pull_n(*guide_, in_->trial_start_s, *bodies_, s), body_forces);
-  }
-  // Energy is not conserved: a moving hand does work on the arm.
-  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0.0; }
-
- private:
-  const std::optional<Guide>* guide_;
-  const detail::ActuatorInputs* in_;
-  const detail::ArmBodies* bodies_;
-};
-
 }  // namespace
 
 // The Simbody system; rebuilt whole when a payload comes or goes (it adds a body).
@@ -79,8 +36,8 @@ struct Plant {
   std::optional<SimTK::MobilizedBody::Ball> payload;
   std::unique_ptr<SimTK::Integrator> integrator;
 
-  Plant(const Chain& chain, const detail::ActuatorInputs& inputs, const std::optional<Guide>& guide,
-        const std::optional<Payload>& pay, const ArmConfig& config) {
+  Plant(const Chain& chain, const detail::ActuatorInputs& inputs, const std::optional<Payload>& pay,
+        const ArmConfig& config) {
     SimTK::Force::Gravity(forces, matter, -SimTK::ZAxis, kGravity_m_s2);
     bodies.links = detail::add_chain(matter, chain);
     bodies.tool_point = detail::to_vec3(chain.tool_offset_m);
@@ -90,7 +47,6 @@ struct Plant {
                                            SimTK::Transform());
     }
     SimTK::Force::Custom(forces, new detail::SeaForce(&inputs, &bodies, &forces));
-    SimTK::Force::Custom(forces, new GuideForce(&guide, &inputs, &bodies));
     system.realizeTopology();
     bodies.index_coordinates(matter, system.getDefaultState());
     // RK-Merson: at tight accuracy it holds energy where SemiExplicitEuler2 drifts and
@@ -119,7 +75,6 @@ struct SimbodyArm::Impl {
   int pid_substeps = 1;
   detail::ActuatorInputs inputs;
   std::optional<Payload> payload;
-  std::optional<Guide> guide;
   std::unique_ptr<Plant> plant;
 
   // Lockstep bookkeeping: boundaries are start + n * dt, so time never drifts.
@@ -138,7 +93,7 @@ struct SimbodyArm::Impl {
         model(chain, c.s1_assist),
         dof(chain.joints.size()) {
     validate_and_fill();
-    plant = std::make_unique<Plant>(chain, inputs, guide, payload, config);
+    plant = std::make_unique<Plant>(chain, inputs, payload, config);
     JointVector q0{};
     for (std::size_t j = 0; j < config.initial_position_rad.size(); ++j) q0[j] = config.initial_position_rad[j];
     reset(q0);
@@ -251,7 +206,7 @@ struct SimbodyArm::Impl {
   void rebuild() {
     const SimTK::State old = state();
     const auto old_plant = std::move(plant);
-    plant = std::make_unique<Plant>(chain, inputs, guide, payload, config);
+    plant = std::make_unique<Plant>(chain, inputs, payload, config);
     SimTK::State s = plant->system.getDefaultState();
     s.setTime(old.getTime());
     for (std::size_t j = 0; j < dof; ++j) {
@@ -331,13 +286,13 @@ struct SimbodyArm::Impl {
   void record_forces() noexcept {
     const SimTK::State& s = state();
     contact_force_n = detail::block_force_n(inputs, plant->bodies, s).norm();
-    guide_force_n = guide_pull_n(guide, inputs.trial_start_s, plant->bodies, s).norm();
+    guide_force_n = detail::guide_pull_n(inputs, plant->bodies, s).norm();
     forces.block.add(contact_force_n);
     forces.guide.add(guide_force_n);
     // As SeaForce applies it: the push's force inside its window.
     const double t = s.getTime() - inputs.trial_start_s;
     if (inputs.push && t >= inputs.push->start_s && t < inputs.push->start_s + inputs.push->duration_s)
-      forces.push.add(v3(inputs.push->force_n).norm());
+      forces.push.add(detail::to_vec3(inputs.push->force_n).norm());
   }
 
   Status read(JointState& out) const noexcept {
@@ -420,7 +375,7 @@ void SimbodyArm::set_guide(std::optional<Guide> guide) {
   if (guide && !(guide->duration_s >= 0.0 && guide->stiffness_n_per_m >= 0.0 && guide->damping_ns_per_m >= 0.0)) {
     throw std::invalid_argument("Guide: duration_s, stiffness_n_per_m and damping_ns_per_m must be >= 0");
   }
-  impl_->guide = guide;
+  impl_->inputs.guide = guide;
   impl_->plant->integrator->reinitialize(SimTK::Stage::Dynamics, false);
 }
 
