@@ -69,9 +69,10 @@ class RecordReader {
       throw CheckpointError(path + ": truncated: expected a last line '" + tail + "<16 hex digits>'");
     const std::string body = text.substr(0, body_end + 1);
     const std::string stored = text.substr(body_end + 1 + tail.size(), text.size() - body_end - 2 - tail.size());
-    if (stored != hex64(fnv1a64(body.data(), body.size())))
+    const std::string computed = hex64(fnv1a64(body.data(), body.size()));
+    if (stored != computed)
       throw CheckpointError(path + ": bad checksum (file corrupt): " + kChecksumKey + " " + stored + ", the content's is " +
-                            hex64(fnv1a64(body.data(), body.size())));
+                            computed);
     std::istringstream lines(body);
     std::size_t number = 0;
     for (std::string line; std::getline(lines, line);) {

@@ -53,6 +53,12 @@ double rotor_kinetic_energy_j(const ActuatorInputs& in, const ArmBodies& bodies,
   return energy_j;
 }
 
+bool push_acts(const ActuatorInputs& in, const SimTK::State& s) {
+  if (!in.push) return false;
+  const double t = s.getTime() - in.trial_start_s;
+  return t >= in.push->start_s && t < in.push->start_s + in.push->duration_s;
+}
+
 Vec3 block_force_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s) {
   if (!in.block) return Vec3(0.0);
   const auto& ee = bodies.links.back();
@@ -137,10 +143,7 @@ void SeaForce::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec
       const double stretch = band_stretch_m(*in.band, ee.findStationLocationInGround(s, b.tool_point), direction);
       force_n -= in.band->stiffness_n_per_m * stretch * direction;
     }
-    if (in.push) {
-      const double t = s.getTime() - in.trial_start_s;
-      if (t >= in.push->start_s && t < in.push->start_s + in.push->duration_s) force_n += to_vec3(in.push->force_n);
-    }
+    if (push_acts(in, s)) force_n += to_vec3(in.push->force_n);
     force_n += block_force_n(in, b, s);
     ee.applyForceToBodyPoint(s, b.tool_point, force_n, body_forces);
   }

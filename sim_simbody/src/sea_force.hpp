@@ -1,10 +1,9 @@
 // The forces SimbodyArm adds to the rigid arm, as one Simbody custom force: each series
 // elastic actuator (spring + damper between rotor and link, motor torque on the rotor),
 // URDF link damping, the S1 assist spring, and the end-effector perturbations (the guide
-// last). The
-// rotors are this force's own state: Spong's reduced flexible-joint model, where a rotor
-// turns on a ground-fixed axis and its spin is its only kinetic energy, so a rotor is
-// J_r * rotor_accel = motor - sea: two auxiliary (z) states, not a Simbody body.
+// last). The rotors are this force's own state: Spong's reduced flexible-joint model, where
+// a rotor turns on a ground-fixed axis and its spin is its only kinetic energy, so a rotor
+// is J_r * rotor_accel = motor - sea: two auxiliary (z) states, not a Simbody body.
 #pragma once
 
 #include <array>
@@ -58,6 +57,9 @@ struct ArmBodies {
 // Spring (k only) torque a SEA's torque sensor reports, from a realized-Position state.
 double spring_torque_nm(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s,
                         std::size_t joint);
+
+// Whether the push acts at the state's time: inside its window of the trial.
+bool push_acts(const ActuatorInputs& in, const SimTK::State& s);
 
 // The block's force on the end effector (zero when clear of it); needs Stage::Velocity.
 SimTK::Vec3 block_force_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s);

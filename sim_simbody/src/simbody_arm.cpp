@@ -223,8 +223,9 @@ struct SimbodyArm::Impl {
   // Holds the motor torques over one sub-period and integrates exactly to its end.
   void step(double boundary_s) {
     SimTK::Integrator& integ = *plant->integrator;
-    // The torque lives outside the State, so Simbody cannot see it change: drop whatever was
-    // realized with the old one (after reset() the whole derivative) and restart the method.
+    // The inputs (torque, perturbations) live outside the State, so Simbody cannot see them
+    // change: drop whatever was realized with the old ones (after reset() the whole
+    // derivative) and restart the method. The set_* calls rely on this.
     integ.getState().invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
     integ.reinitialize(SimTK::Stage::Dynamics, false);
     while (integ.getTime() < boundary_s) {
@@ -289,10 +290,7 @@ struct SimbodyArm::Impl {
     guide_force_n = detail::guide_pull_n(inputs, plant->bodies, s).norm();
     forces.block.add(contact_force_n);
     forces.guide.add(guide_force_n);
-    // As SeaForce applies it: the push's force inside its window.
-    const double t = s.getTime() - inputs.trial_start_s;
-    if (inputs.push && t >= inputs.push->start_s && t < inputs.push->start_s + inputs.push->duration_s)
-      forces.push.add(detail::to_vec3(inputs.push->force_n).norm());
+    if (detail::push_acts(inputs, s)) forces.push.add(detail::to_vec3(inputs.push->force_n).norm());
   }
 
   Status read(JointState& out) const noexcept {
@@ -351,7 +349,6 @@ void SimbodyArm::set_elastic_band(std::optional<ElasticBand> band) {
     throw std::invalid_argument("ElasticBand: stiffness_n_per_m and rest_length_m must be >= 0");
   }
   impl_->inputs.band = band;
-  impl_->plant->integrator->reinitialize(SimTK::Stage::Dynamics, false);
 }
 
 void SimbodyArm::set_push(std::optional<Push> push) {
@@ -368,7 +365,6 @@ void SimbodyArm::set_block(std::optional<Block> block) {
     }
   }
   impl_->inputs.block = block;
-  impl_->plant->integrator->reinitialize(SimTK::Stage::Dynamics, false);
 }
 
 void SimbodyArm::set_guide(std::optional<Guide> guide) {
@@ -376,7 +372,6 @@ void SimbodyArm::set_guide(std::optional<Guide> guide) {
     throw std::invalid_argument("Guide: duration_s, stiffness_n_per_m and damping_ns_per_m must be >= 0");
   }
   impl_->inputs.guide = guide;
-  impl_->plant->integrator->reinitialize(SimTK::Stage::Dynamics, false);
 }
 
 double SimbodyArm::time_s() const noexcept { return impl_->time(); }
