@@ -11,7 +11,7 @@ sim::ArmConfig load_arm_config(const std::string& path) {
   YamlMap root(load_yaml_file(path), path);
   sim::ArmConfig arm;
   arm.urdf_path = resolve_relative_to(path, root.text("urdf"));
-  if (!std::filesystem::exists(arm.urdf_path))
+  if (!is_existing_file(arm.urdf_path))
     throw ConfigError(root.origin("urdf") + ": urdf: expected an existing URDF file, got '" + arm.urdf_path +
                       "' (relative paths resolve against " + path + "'s folder)");
   arm.base_link = root.text("base_link", arm.base_link);

@@ -68,7 +68,7 @@ DdsFile load_dds_file(const std::string& path) {
     // Inline XML and URIs go to Cyclone as written; a plain path is this file's neighbour.
     const bool literal = uri.find("://") != std::string::npos || uri.front() == '<';
     const std::string resolved = literal ? uri : resolve_relative_to(path, uri);
-    if (!literal && !std::filesystem::exists(resolved))
+    if (!literal && !is_existing_file(resolved))
       throw ConfigError(root.origin("cyclonedds_uri") + ": cyclonedds_uri: expected a Cyclone XML file, got '" +
                         resolved + "' (relative paths resolve against " + path + "'s folder)");
     f.cyclonedds_uri = literal ? uri : "file://" + std::filesystem::absolute(resolved).string();

@@ -167,7 +167,7 @@ TaskConfig load_task(const std::string& path) {
   task.name = root.text("name", std::filesystem::path(path).stem().string());
 
   task.arm_file = resolve_relative_to(path, root.text("arm"));
-  if (!std::filesystem::exists(task.arm_file))
+  if (!is_existing_file(task.arm_file))
     throw ConfigError(root.origin("arm") + ": arm: expected an existing arm configuration file, got '" +
                       task.arm_file + "'");
 

@@ -285,6 +285,24 @@ TEST(TaskConfigBadInput, MissingArmFileIsNamed) {
                                   "/no_such_arm.yaml'");
 }
 
+// NAME_MAX is 255 on Linux: the OS refuses the name (ENAMETOOLONG), found by fuzz_task_config.
+TEST(TaskConfigBadInput, ArmNameTooLongForTheOsIsAMissingFile) {
+  TempDir dir;
+  const std::string name(300, 'a');
+  const std::string path = circle_with(dir, "arm: " + kTasks + "../arm/baxter_left.yaml", "arm: " + name);
+  EXPECT_EQ(load_error(path), path + ":" + std::to_string(line_of(path, name)) +
+                                  ":6: arm: expected an existing arm configuration file, got '" + dir.path().string() +
+                                  "/" + name + "'");
+}
+
+TEST(TaskConfigBadInput, ArmPathThatIsAFolderIsRefused) {
+  TempDir dir;
+  const std::string path = circle_with(dir, "arm: " + kTasks + "../arm/baxter_left.yaml", "arm: .");
+  EXPECT_EQ(load_error(path), path + ":" + std::to_string(line_of(path, "arm: .")) +
+                                  ":6: arm: expected an existing arm configuration file, got '" + dir.path().string() +
+                                  "/'");
+}
+
 TEST(TaskConfigBadInput, UnknownNestedKeyNamesItsPath) {
   expect_task_error("samples_per_trial: 1000", "samples_per_trial: 1000\n  sample_rate_hz: 500", "sample_rate_hz", 3,
                     "trajectory.sample_rate_hz: unknown key, expected one of position, sample_period_s, "
@@ -372,6 +390,15 @@ TEST(TaskConfigBadInput, ArmFileWithTheWrongNumberOfSpringsIsNamed) {
 TEST(TaskConfigBadInput, ArmFileWithANonPositiveStepCapIsNamed) {
   expect_arm_file_error("integrator_max_step_s: 1.0e-3", "integrator_max_step_s: 0", 24,
                         "integrator_max_step_s: expected a number in [1e-06, 1], got '0'");
+}
+
+TEST(TaskConfigBadInput, ArmFileWithAUrdfNameTooLongForTheOsIsNamed) {
+  const std::string name(300, 'u');
+  TempDir dir;
+  const std::string arm_path = dir.write("arm.yaml", "urdf: " + name + "\n");
+  const std::string path = circle_with(dir, "arm: " + kTasks + "../arm/baxter_left.yaml", "arm: " + arm_path);
+  EXPECT_EQ(load_error(path), arm_path + ":1:7: urdf: expected an existing URDF file, got '" + dir.path().string() +
+                                  "/" + name + "' (relative paths resolve against " + arm_path + "'s folder)");
 }
 
 }  // namespace
