@@ -94,6 +94,19 @@ PURKINJE_SIMD_CLONES void advance_dcn_cells(
   advance_cells<true>(cell, shared_ampa_mean_ns, n, v, ampa, nmda, gaba, refractory, fired);
 }
 
+// Adds the flags (0.0 or 1.0) to per-cell counts and returns their sum: branch-free, for a
+// layer whose spikes are only counted (the DCN fires in ~6 % of its cell substeps).
+PURKINJE_SIMD_CLONES std::uint32_t count_fired(std::size_t n, const double* __restrict fired,
+                                               std::uint8_t* __restrict counts) noexcept {
+  std::uint32_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto f = static_cast<std::int32_t>(fired[i]);
+    counts[i] = static_cast<std::uint8_t>(counts[i] + f);
+    total += static_cast<std::uint32_t>(f);
+  }
+  return total;
+}
+
 // Calls on_fire(i) for each set flag (0.0 or 1.0), ascending; a few percent of the cells
 // fire per substep, so 8 silent flags at a time are skipped with one OR of their bits.
 template <class OnFire>
@@ -255,10 +268,7 @@ void FastCerebellarNetwork::integrate_dcn() noexcept {
   const std::size_t n = dcn_v_mv_.size();
   advance_dcn_cells(dcn_, mf_mean, n, dcn_v_mv_.data(), dcn_ampa_ns_.data(), dcn_nmda_ns_.data(), dcn_gaba_ns_.data(),
                     dcn_refractory_.data(), fired_.data());
-  for_each_fired(fired_.data(), n, [&](std::size_t i) {
-    ++dcn_spikes_[i];
-    ++last_.dcn;
-  });
+  last_.dcn += count_fired(n, fired_.data(), dcn_spikes_.data());
 }
 
 }  // namespace purkinje::cerebellar

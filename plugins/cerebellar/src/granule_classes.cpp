@@ -163,18 +163,21 @@ std::span<const std::uint32_t> GranuleClasses::advance() noexcept {
 }
 
 // The reference's expressions (CerebellarNetwork::integrate_granule), so the values match
-// bit for bit; a fibre without a trace has factor exp(-0) = 1 exactly, so its exp is skipped.
+// bit for bit. exp(x) rounds to 1 for -2^-54 < x <= 0 (it lies within half an ulp of 1, as
+// glibc's 1 + x shortcut returns): a fibre silent for over ~37 AMPA time constants, most of
+// them, costs no exp.
 void GranuleClasses::tabulate_pairs(std::size_t j) noexcept {
   const LifParams& p = granule_.p;
   const double dt = granule_.dt_ms;
   const std::size_t M = m_;
   double* h = trace_ns_.data() + j * shape_.mf_per_joint();
-  double mean[4 * 40], factor[4 * 40];  // mf_per_variable <= 40 (checked by the network)
-  for (std::size_t m = 0; m < 4 * M; ++m) {
+  double mean[4 * 40], x[4 * 40], factor[4 * 40];  // mf_per_variable <= 40 (checked by the network)
+  for (std::size_t m = 0; m < 4 * M; ++m) {  // no call inside: it vectorises
     mean[m] = h[m] * granule_.ampa.mean;
-    factor[m] = h[m] == 0.0 ? 1.0 : std::exp(-dt * mean[m] / p.c_pf);
+    x[m] = -dt * mean[m] / p.c_pf;
     h[m] *= granule_.ampa.decay;
   }
+  for (std::size_t m = 0; m < 4 * M; ++m) factor[m] = x[m] > -0x1p-54 ? 1.0 : std::exp(x[m]);
   const std::size_t base = j * mm_;
   tabulate_joint(M, leak_, mean, factor, &g_ab_[base], &f_ab_[base], &g_cd_[base], &f_cd_[base]);
 }
