@@ -277,31 +277,24 @@ TEST(TaskConfigBadInput, YamlSyntaxErrorNamesLineAndColumn) {
   EXPECT_NE(msg.find(": YAML syntax error: "), std::string::npos) << msg;
 }
 
-TEST(TaskConfigBadInput, MissingArmFileIsNamed) {
+// `arm: <value>` in the circle task: refused as not an arm file, naming where it resolved.
+void expect_arm_refused(const std::string& value, const std::string& resolved_name) {
   TempDir dir;
-  const std::string path = circle_with(dir, "arm: " + kTasks + "../arm/baxter_left.yaml", "arm: no_such_arm.yaml");
-  EXPECT_EQ(load_error(path), path + ":" + std::to_string(line_of(path, "no_such_arm")) +
+  const std::string path = circle_with(dir, "arm: " + kTasks + "../arm/baxter_left.yaml", "arm: " + value);
+  EXPECT_EQ(load_error(path), path + ":" + std::to_string(line_of(path, "arm: " + value)) +
                                   ":6: arm: expected an existing arm configuration file, got '" + dir.path().string() +
-                                  "/no_such_arm.yaml'");
+                                  "/" + resolved_name + "'");
 }
+
+TEST(TaskConfigBadInput, MissingArmFileIsNamed) { expect_arm_refused("no_such_arm.yaml", "no_such_arm.yaml"); }
 
 // NAME_MAX is 255 on Linux: the OS refuses the name (ENAMETOOLONG), found by fuzz_task_config.
 TEST(TaskConfigBadInput, ArmNameTooLongForTheOsIsAMissingFile) {
-  TempDir dir;
   const std::string name(300, 'a');
-  const std::string path = circle_with(dir, "arm: " + kTasks + "../arm/baxter_left.yaml", "arm: " + name);
-  EXPECT_EQ(load_error(path), path + ":" + std::to_string(line_of(path, name)) +
-                                  ":6: arm: expected an existing arm configuration file, got '" + dir.path().string() +
-                                  "/" + name + "'");
+  expect_arm_refused(name, name);
 }
 
-TEST(TaskConfigBadInput, ArmPathThatIsAFolderIsRefused) {
-  TempDir dir;
-  const std::string path = circle_with(dir, "arm: " + kTasks + "../arm/baxter_left.yaml", "arm: .");
-  EXPECT_EQ(load_error(path), path + ":" + std::to_string(line_of(path, "arm: .")) +
-                                  ":6: arm: expected an existing arm configuration file, got '" + dir.path().string() +
-                                  "/'");
-}
+TEST(TaskConfigBadInput, ArmPathThatIsAFolderIsRefused) { expect_arm_refused(".", ""); }
 
 TEST(TaskConfigBadInput, UnknownNestedKeyNamesItsPath) {
   expect_task_error("samples_per_trial: 1000", "samples_per_trial: 1000\n  sample_rate_hz: 500", "sample_rate_hz", 3,
