@@ -20,6 +20,29 @@ using SimTK::Vec3;
   throw UrdfError(path + ": " + what);
 }
 
+// The offset of the first byte that breaks UTF-8 (RFC 3629), or npos. TinyXML, under
+// urdfdom, skips a multi-byte character by its lead byte alone, so one cut short at the end
+// of the text makes it read past the buffer (found by fuzz_urdf).
+std::size_t first_invalid_utf8(const std::string& text) {
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned c = b[i];
+    // Length from the lead byte; the second byte's range excludes overlong forms, surrogates
+    // and code points past U+10FFFF (later bytes are 80..BF).
+    const std::size_t len = c < 0x80 ? 1 : c < 0xC2 ? 0 : c < 0xE0 ? 2 : c < 0xF0 ? 3 : c < 0xF5 ? 4 : 0;
+    const unsigned lo = c == 0xE0 ? 0xA0 : c == 0xF0 ? 0x90 : 0x80;
+    const unsigned hi = c == 0xED ? 0x9F : c == 0xF4 ? 0x8F : 0xBF;
+    if (len == 0 || len > n - i) return i;
+    for (std::size_t k = 1; k < len; ++k) {
+      const unsigned t = b[i + k];
+      if (k == 1 ? (t < lo || t > hi) : (t < 0x80 || t > 0xBF)) return i;
+    }
+    i += len;
+  }
+  return std::string::npos;
+}
+
 // urdfdom refuses the numbers it cannot read (nan, 1e999); this stands behind it for any it lets through.
 bool finite(std::initializer_list<double> xs) {
   for (double x : xs)
@@ -128,6 +151,8 @@ Chain load_urdf_chain(const std::string& urdf_path, const std::string& base_link
   if (!file) fail(urdf_path, "cannot open the file");
   std::stringstream text;
   text << file.rdbuf();
+  if (const std::size_t bad = first_invalid_utf8(text.str()); bad != std::string::npos)
+    fail(urdf_path, "not UTF-8 text: byte " + std::to_string(bad) + " starts no valid UTF-8 character (a URDF is UTF-8 XML)");
   urdf::ModelInterfaceSharedPtr model;
   try {
     model = urdf::parseURDF(text.str());

@@ -95,6 +95,23 @@ TEST(UrdfChainErrors, MalformedXmlNamesTheFile) {
   expect_error(path, {"hinge"}, "not a valid URDF");
 }
 
+// TinyXML read past the text when it ended inside a multi-byte character (fuzz_urdf found it).
+TEST(UrdfChainErrors, TextThatIsNotUtf8NamesTheByte) {
+  const std::string urdf = test::pendulum_urdf({});
+  const std::string cut = write_urdf("e_utf8_cut.urdf", urdf + "\xC7");  // a 2-byte lead, nothing after
+  expect_error(cut, {"hinge"}, "not UTF-8 text: byte " + std::to_string(urdf.size()) + " starts no valid UTF-8");
+  const std::string latin1 = write_urdf("e_utf8_latin1.urdf", replace(urdf, "</robot>", "<!-- M\xFCller --></robot>"));
+  expect_error(latin1, {"hinge"}, "not UTF-8 text: byte " + std::to_string(urdf.find("</robot>") + 6));
+  const std::string surrogate = write_urdf("e_utf8_surrogate.urdf", urdf + "\xED\xA0\x80");  // U+D800
+  expect_error(surrogate, {"hinge"}, "not UTF-8 text: byte " + std::to_string(urdf.size()));
+}
+
+TEST(UrdfChain, Utf8OutsideAsciiIsRead) {
+  const std::string path = write_urdf(
+      "utf8.urdf", replace(test::pendulum_urdf({}), "</robot>", "<!-- M\xC3\xBCller, \xE2\x82\xAC, \xF0\x9F\xA4\x96 --></robot>"));
+  EXPECT_EQ(load_urdf_chain(path, "world", {"hinge"}).joints.size(), 1u);
+}
+
 TEST(UrdfChainErrors, NonUnitAxis) {
   const std::string path =
       write_urdf("e_axis.urdf", replace(test::pendulum_urdf({}), "<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 2 0\"/>"));
