@@ -1,6 +1,5 @@
 #include "sea_force.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -26,13 +25,8 @@ double block_depth_m(const Block& block, const Vec3& p_ee, Vec3& normal) {
   return -SimTK::dot(p_ee - to_vec3(block.point_m), normal);
 }
 
-// The guide's hand point and velocity at trial time t: along its path in the window, at rest after.
-void guide_hand(const Guide& g, double t, Vec3& p_m, Vec3& v_m_s) {
-  const double span = g.duration_s > 0.0 ? std::clamp((t - g.start_s) / g.duration_s, 0.0, 1.0) : 1.0;
-  p_m = to_vec3(g.from_m) + span * (to_vec3(g.to_m) - to_vec3(g.from_m));
-  const bool moving = g.duration_s > 0.0 && t >= g.start_s && t < g.start_s + g.duration_s;
-  v_m_s = moving ? (to_vec3(g.to_m) - to_vec3(g.from_m)) / g.duration_s : Vec3(0.0);
-}
+// Whether trial time t lies in the window [start_s, start_s + duration_s).
+bool in_window(double start_s, double duration_s, double t) { return t >= start_s && t < start_s + duration_s; }
 
 }  // namespace
 
@@ -55,8 +49,7 @@ double rotor_kinetic_energy_j(const ActuatorInputs& in, const ArmBodies& bodies,
 
 bool push_acts(const ActuatorInputs& in, const SimTK::State& s) {
   if (!in.push) return false;
-  const double t = s.getTime() - in.trial_start_s;
-  return t >= in.push->start_s && t < in.push->start_s + in.push->duration_s;
+  return in_window(in.push->start_s, in.push->duration_s, s.getTime() - in.trial_start_s);
 }
 
 Vec3 block_force_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s) {
@@ -75,9 +68,11 @@ Vec3 guide_pull_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK
   if (!in.guide) return Vec3(0.0);
   const Guide& g = *in.guide;
   const double t = s.getTime() - in.trial_start_s;
-  if (t < g.start_s || t >= g.start_s + g.duration_s) return Vec3(0.0);  // the person lets go after
-  Vec3 hand_m, hand_m_s;
-  guide_hand(g, t, hand_m, hand_m_s);
+  if (!in_window(g.start_s, g.duration_s, t)) return Vec3(0.0);  // the person lets go after
+  // Inside the window the hand moves from from_m to to_m at constant speed.
+  const Vec3 path_m = to_vec3(g.to_m) - to_vec3(g.from_m);
+  const Vec3 hand_m = to_vec3(g.from_m) + ((t - g.start_s) / g.duration_s) * path_m;
+  const Vec3 hand_m_s = path_m / g.duration_s;
   const auto& ee = bodies.links.back();
   return g.stiffness_n_per_m * (hand_m - ee.findStationLocationInGround(s, bodies.tool_point)) +
          g.damping_ns_per_m * (hand_m_s - ee.findStationVelocityInGround(s, bodies.tool_point));

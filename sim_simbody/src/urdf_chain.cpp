@@ -149,13 +149,14 @@ Chain load_urdf_chain(const std::string& urdf_path, const std::string& base_link
                       const std::vector<std::string>& joint_names) {
   std::ifstream file(urdf_path);
   if (!file) fail(urdf_path, "cannot open the file");
-  std::stringstream text;
-  text << file.rdbuf();
-  if (const std::size_t bad = first_invalid_utf8(text.str()); bad != std::string::npos)
+  std::stringstream read;
+  read << file.rdbuf();
+  const std::string text = read.str();
+  if (const std::size_t bad = first_invalid_utf8(text); bad != std::string::npos)
     fail(urdf_path, "not UTF-8 text: byte " + std::to_string(bad) + " starts no valid UTF-8 character (a URDF is UTF-8 XML)");
   urdf::ModelInterfaceSharedPtr model;
   try {
-    model = urdf::parseURDF(text.str());
+    model = urdf::parseURDF(text);
   } catch (const std::exception& e) {
     fail(urdf_path, std::string("not a valid URDF: ") + e.what());
   }
