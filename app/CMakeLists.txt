@@ -12,46 +12,46 @@ find_package(CLI11 REQUIRED)
 find_package(Simbody QUIET)  # only for the version string in summary.json
 
 add_library(purkinje_app STATIC
-  src/yaml_reader.cpp
-  src/arm_config_file.cpp
-  src/task_config.cpp
-  src/trajectory.cpp
-  src/trial_order.cpp
-  src/trial_metrics.cpp
-  src/trials_csv.cpp
-  src/run_summary.cpp
-  src/plots.cpp
-  src/progress.cpp
-  src/run_command.cpp
-  src/commands.cpp
-  src/dds_config_file.cpp
-  src/start_approach.cpp
-  src/bench_dds.cpp
-  src/bench_cerebellum.cpp
-  src/controller_factory.cpp
-  src/run_events.cpp
-  src/ctl_command.cpp
-  src/experiment_command.cpp
-  src/experiment_plan.cpp
-  src/experiment_runner.cpp
-  src/experiment_report.cpp
-  src/experiment_plots.cpp
-  src/checkpoint.cpp
-  src/checkpoint_resume.cpp
-  src/soak_command.cpp
+  config/yaml_reader.cpp
+  config/arm_config_file.cpp
+  config/task_config.cpp
+  trial/trajectory.cpp
+  trial/trial_order.cpp
+  trial/trial_metrics.cpp
+  run/trials_csv.cpp
+  run/run_summary.cpp
+  run/plots.cpp
+  run/progress.cpp
+  run/run_task.cpp
+  tools/commands.cpp
+  config/dds_config_file.cpp
+  run/start_approach.cpp
+  tools/bench_dds.cpp
+  tools/bench_cerebellum.cpp
+  run/controller_factory.cpp
+  run/run_events.cpp
+  tools/ctl.cpp
+  experiment/experiment_command.cpp
+  experiment/plan.cpp
+  experiment/runner.cpp
+  experiment/report.cpp
+  experiment/figures.cpp
+  run/checkpoint.cpp
+  run/checkpoint_resume.cpp
+  tools/soak.cpp
 )
-target_include_directories(purkinje_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(purkinje_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(purkinje_app PUBLIC
   purkinje::rt_core purkinje::json purkinje::sim_config purkinje::hal_dds purkinje_cerebellum_bench yaml-cpp)
 if(TARGET purkinje::sim_simbody)
-  target_sources(purkinje_app PRIVATE src/in_process_arm_simbody.cpp src/sim_commands.cpp src/bench_loop.cpp src/sim_robot.cpp)
+  target_sources(purkinje_app PRIVATE trial/in_process_arm_simbody.cpp tools/sim_commands.cpp tools/bench_loop.cpp tools/sim_robot.cpp)
   target_link_libraries(purkinje_app PUBLIC purkinje::sim_simbody purkinje::dynamics_validation)
   target_compile_definitions(purkinje_app PUBLIC PURKINJE_WITH_SIM)
 else()
-  target_sources(purkinje_app PRIVATE src/in_process_arm_none.cpp)
+  target_sources(purkinje_app PRIVATE trial/in_process_arm_none.cpp)
 endif()
 # The compiled-in config folder is the source tree's; a copied program finds
-# <exe>/../share/purkinje/config instead (commands.cpp), where install puts it.
+# <exe>/../share/purkinje/config instead (config paths), where install puts it.
 target_compile_definitions(purkinje_app PRIVATE
   PURKINJE_VERSION="${PROJECT_VERSION}"
   PURKINJE_YAML_CPP_VERSION="${yaml-cpp_VERSION}"
@@ -59,7 +59,7 @@ target_compile_definitions(purkinje_app PRIVATE
   PURKINJE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 add_library(purkinje::app ALIAS purkinje_app)
 
-add_executable(purkinje src/main.cpp)
+add_executable(purkinje main.cpp)
 target_link_libraries(purkinje PRIVATE purkinje_app CLI11::CLI11)
 install(TARGETS purkinje RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/purkinje/config)

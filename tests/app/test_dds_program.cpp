@@ -16,11 +16,11 @@
 #include <vector>
 
 #include "child_process.hpp"
-#include "config_error.hpp"
-#include "dds_config_file.hpp"
+#include "config/config_error.hpp"
+#include "config/dds_config_file.hpp"
 #include "program_runner.hpp"
-#include "sim_robot.hpp"
-#include "start_approach.hpp"
+#include "tools/sim_robot.hpp"
+#include "run/start_approach.hpp"
 #include "temp_dir.hpp"
 
 namespace {

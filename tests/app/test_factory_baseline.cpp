@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "purkinje/services/plugin_loader.hpp"
-#include "trajectory.hpp"
+#include "trial/trajectory.hpp"
 
 namespace purkinje {
 namespace {

@@ -16,15 +16,15 @@
 #include <vector>
 
 #include "alloc_guard.hpp"
-#include "controller_factory.hpp"
+#include "run/controller_factory.hpp"
 #include "purkinje/loop/control_loop.hpp"
 #include "purkinje/services/controller_manager.hpp"
 #include "purkinje/hal/mock_hardware.hpp"
 #include "purkinje/sim/simbody_arm.hpp"
-#include "task_config.hpp"
-#include "trajectory.hpp"
-#include "trial_order.hpp"
-#include "trial_reference.hpp"
+#include "config/task_config.hpp"
+#include "trial/trajectory.hpp"
+#include "trial/trial_order.hpp"
+#include "trial/trial_reference.hpp"
 
 namespace purkinje::app {
 namespace {

@@ -1,4 +1,4 @@
-#include "task_config.hpp"
+#include "config/task_config.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,10 +6,10 @@
 #include <sstream>
 #include <string>
 
-#include "config_error.hpp"
+#include "config/config_error.hpp"
 #include "purkinje/sim/arm_config.hpp"
 #include "temp_dir.hpp"
-#include "trial_order.hpp"
+#include "trial/trial_order.hpp"
 
 namespace purkinje::app {
 namespace {

@@ -1,4 +1,4 @@
-#include "trajectory.hpp"
+#include "trial/trajectory.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <numbers>
 #include <string>
 
-#include "config_error.hpp"
-#include "task_config.hpp"
+#include "config/config_error.hpp"
+#include "config/task_config.hpp"
 #include "temp_dir.hpp"
 
 namespace purkinje::app {

@@ -1,4 +1,4 @@
-#include "trial_metrics.hpp"
+#include "trial/trial_metrics.hpp"
 
 #include <gtest/gtest.h>
 

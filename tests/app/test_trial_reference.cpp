@@ -1,8 +1,8 @@
-#include "trial_reference.hpp"
+#include "trial/trial_reference.hpp"
 
 #include <gtest/gtest.h>
 
-#include "trial_order.hpp"
+#include "trial/trial_order.hpp"
 
 namespace purkinje::app {
 namespace {
@@ -45,7 +45,7 @@ TEST(TrialReference, ServesEachTrialsSegmentFromItsFirstTick) {
 }  // namespace purkinje::app
 
 #include "alloc_guard.hpp"
-#include "trial_metrics.hpp"
+#include "trial/trial_metrics.hpp"
 
 namespace purkinje::app {
 namespace {

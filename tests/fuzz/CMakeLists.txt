@@ -8,7 +8,7 @@ endif()
 
 find_package(yaml-cpp REQUIRED)
 find_package(CycloneDDS REQUIRED)
-set(app_src ${PROJECT_SOURCE_DIR}/app/src)
+set(app_src ${PROJECT_SOURCE_DIR}/app)
 
 function(purkinje_add_fuzzer name)
   add_executable(fuzz_${name} fuzz_${name}.cpp ${ARGN})
@@ -19,7 +19,8 @@ add_custom_target(purkinje_fuzz)
 
 # The task file (and the arm file it names), the trajectory files.
 add_library(purkinje_fuzz_app_loaders STATIC
-  ${app_src}/yaml_reader.cpp ${app_src}/arm_config_file.cpp ${app_src}/task_config.cpp ${app_src}/trajectory.cpp)
+  ${app_src}/config/yaml_reader.cpp ${app_src}/config/arm_config_file.cpp ${app_src}/config/task_config.cpp
+  ${app_src}/trial/trajectory.cpp)
 target_include_directories(purkinje_fuzz_app_loaders PUBLIC ${app_src})
 target_link_libraries(purkinje_fuzz_app_loaders PUBLIC purkinje::sim_config purkinje::plugin_api yaml-cpp)
 

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <string>
 
-#include "config_error.hpp"
-#include "task_config.hpp"
+#include "config/config_error.hpp"
+#include "config/task_config.hpp"
 
 namespace fs = std::filesystem;
 

@@ -10,8 +10,8 @@
 #include <fstream>
 #include <string>
 
-#include "config_error.hpp"
-#include "trajectory.hpp"
+#include "config/config_error.hpp"
+#include "trial/trajectory.hpp"
 
 namespace {
 

@@ -1,0 +1,285 @@
+#include "experiment/runner.hpp"
+
+#include <fcntl.h>
+#include <sched.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+namespace purkinje::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_stop(int) { g_stop = 1; }
+
+std::string join(const std::vector<std::uint64_t>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + std::to_string(v[i]);
+  return s;
+}
+
+// Rows of trials.csv so far (the header excluded): the stage's progress.
+std::uint64_t trials_done(const std::string& stage_dir) {
+  std::ifstream in((fs::path(stage_dir) / "trials.csv").string());
+  std::uint64_t lines = 0;
+  for (std::string line; std::getline(in, line);) ++lines;
+  return lines > 0 ? lines - 1 : 0;
+}
+
+// The CPUs this process may use, in order.
+std::vector<int> usable_cpu_ids() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> ids;
+  if (sched_getaffinity(0, sizeof(set), &set) == 0)
+    for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
+      if (CPU_ISSET(cpu, &set)) ids.push_back(cpu);
+  return ids;
+}
+
+// `cpu` >= 0: the stage runs on that CPU alone, so stages side by side do not share cores
+// (and a controller's `pipeline: auto` sees one CPU and stays on one thread).
+pid_t spawn(const std::string& program, const std::vector<std::string>& args, const std::string& log, int cpu) {
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  if (cpu >= 0) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    sched_setaffinity(0, sizeof(one), &one);
+  }
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd >= 0) {
+    dup2(fd, STDOUT_FILENO);
+    dup2(fd, STDERR_FILENO);
+  }
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(program.c_str()));
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  execv(program.c_str(), argv.data());
+  std::fprintf(stderr, "purkinje experiment: cannot start %s\n", program.c_str());
+  _exit(127);
+}
+
+class StageProgress {
+ public:
+  // `kept`: trials done by an earlier session (--resume), left out of the rate.
+  StageProgress(std::uint64_t total, std::uint64_t kept)
+      : total_(total == 0 ? 1 : total), kept_(kept), tty_(::isatty(STDERR_FILENO) == 1) {}
+  void show(std::uint64_t done, std::size_t stages_done, std::size_t stages, const std::string& running, bool force) {
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed_s = std::chrono::duration<double>(now - start_).count();
+    if (!tty_ && !force && now - last_ < std::chrono::seconds(30)) return;
+    last_ = now;
+    const double eta_s = done <= kept_ ? 0.0
+                                       : elapsed_s / static_cast<double>(done - kept_) *
+                                             static_cast<double>(total_ - std::min(done, total_));
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(kWidth * std::min(done, total_) / total_);
+    std::fprintf(stderr, "%s[%.*s%*s] %llu/%llu trials  %zu/%zu stages  %.0f s  ETA %.0f s  %s%s", tty_ ? "\r\033[K" : "",
+                 filled, "##############################", kWidth - filled, "", static_cast<unsigned long long>(done),
+                 static_cast<unsigned long long>(total_), stages_done, stages, elapsed_s, eta_s, running.c_str(),
+                 tty_ ? "" : "\n");
+    std::fflush(stderr);
+  }
+  void note(const std::string& line) {
+    std::fprintf(stderr, "%s%s\n", tty_ ? "\r\033[K" : "", line.c_str());
+    std::fflush(stderr);
+  }
+
+ private:
+  std::uint64_t total_;
+  std::uint64_t kept_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_{};
+};
+
+}  // namespace
+
+std::vector<StageOutcome> run_stages(const Plan& plan, const std::string& program, const std::string& out_dir, int jobs,
+                                     const std::vector<StageOutcome>& done_before) {
+  const std::size_t n = plan.stages.size();
+  std::vector<StageOutcome> out(n);
+  std::vector<std::string> dirs(n);
+  std::uint64_t total = 0;
+  const auto kept = [&](std::size_t i) { return i < done_before.size() && done_before[i].ok; };
+  for (std::size_t i = 0; i < n; ++i) {
+    const Stage& s = plan.stages[i];
+    dirs[i] = (fs::path(out_dir) / s.name).string();
+    total += s.trials;
+    if (kept(i)) {
+      out[i] = done_before[i];
+      continue;
+    }
+    fs::create_directories(dirs[i]);
+    std::ofstream((fs::path(dirs[i]) / "task.yaml").string()) << s.task_yaml;
+    if (!s.arm_yaml.empty()) std::ofstream((fs::path(dirs[i]) / "arm.yaml").string()) << s.arm_yaml;
+    out[i].name = s.name;
+    out[i].log = (fs::path(dirs[i]) / "run.log").string();
+  }
+
+  enum class State { kPending, kRunning, kDone };
+  std::vector<State> state(n, State::kPending);
+  std::map<pid_t, std::size_t> running;
+  // jobs > 1: each running stage holds a slot, and a slot is a CPU.
+  const std::vector<int> cpus = usable_cpu_ids();
+  std::map<pid_t, std::size_t> slot_of;
+  const auto free_slot = [&] {
+    std::size_t slot = 0;
+    while (std::any_of(slot_of.begin(), slot_of.end(), [&](const auto& held) { return held.second == slot; })) ++slot;
+    return slot;
+  };
+  std::vector<std::chrono::steady_clock::time_point> started(n);
+  std::uint64_t finished_trials = 0;
+  std::size_t finished = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (kept(i)) {
+      state[i] = State::kDone;
+      ++finished;
+      finished_trials += trials_done(dirs[i]);
+    }
+  StageProgress progress(total, finished_trials);
+  g_stop = 0;
+  struct sigaction sa {}, old_int {}, old_term {};
+  sa.sa_handler = on_stop;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+
+  const auto index_of = [&](const std::string& name) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (plan.stages[i].name == name) return i;
+    return n;
+  };
+  while (finished < n) {
+    for (std::size_t i = 0; i < n && running.size() < static_cast<std::size_t>(jobs); ++i) {
+      if (state[i] != State::kPending) continue;
+      const Stage& s = plan.stages[i];
+      const std::size_t dep = s.depends_on.empty() ? n : index_of(s.depends_on);
+      const bool dep_failed = dep < n && state[dep] == State::kDone && !out[dep].ok;
+      if (g_stop != 0 || dep_failed) {
+        state[i] = State::kDone;
+        ++finished;
+        out[i].why = g_stop != 0 ? "not run: interrupted" : "not run: " + s.depends_on + " failed";
+        progress.note("stage " + s.name + ": " + out[i].why);
+        continue;
+      }
+      if (dep < n && state[dep] != State::kDone) continue;
+      std::vector<std::string> args = {"run", (fs::path(dirs[i]) / "task.yaml").string(), "--out", dirs[i], "--telemetry",
+                                       s.telemetry_trials.empty() ? "none" : join(s.telemetry_trials)};
+      const std::size_t slot = free_slot();
+      const int cpu = jobs > 1 && !cpus.empty() ? cpus[slot % cpus.size()] : -1;
+      const pid_t pid = spawn(program, args, out[i].log, cpu);
+      started[i] = std::chrono::steady_clock::now();
+      if (pid < 0) {
+        state[i] = State::kDone;
+        ++finished;
+        out[i].why = "cannot fork";
+        continue;
+      }
+      running[pid] = i;
+      slot_of[pid] = slot;
+      state[i] = State::kRunning;
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid > 0 && running.count(pid) != 0) {
+      const std::size_t i = running[pid];
+      running.erase(pid);
+      slot_of.erase(pid);
+      state[i] = State::kDone;
+      ++finished;
+      out[i].wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started[i]).count();
+      out[i].exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      out[i].ok = out[i].exit_code == 0;
+      if (!out[i].ok)
+        out[i].why = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
+                                         : "exit code " + std::to_string(out[i].exit_code);
+      finished_trials += trials_done(dirs[i]);
+      progress.note("stage " + plan.stages[i].name + (out[i].ok ? ": done" : ": FAILED (" + out[i].why + "), see " + out[i].log) +
+                    " in " + std::to_string(static_cast<long>(out[i].wall_s)) + " s");
+      continue;
+    }
+    if (pid < 0 && running.empty() && finished < n) continue;  // nothing running: start the next
+    std::uint64_t done = finished_trials;
+    std::string names;
+    for (const auto& [p, i] : running) {
+      done += trials_done(dirs[i]);
+      names += (names.empty() ? "" : ", ") + plan.stages[i].name;
+    }
+    progress.show(done, finished, n, names, false);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  progress.show(finished_trials, finished, n, "", true);
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  return out;
+}
+
+void save_outcomes(const std::vector<StageOutcome>& outcomes, double wall_s, const std::string& out_dir) {
+  std::ofstream out((fs::path(out_dir) / "stages.csv").string());
+  out << "stage,ok,exit_code,wall_s,why\n";
+  for (const StageOutcome& o : outcomes) out << o.name << ',' << o.ok << ',' << o.exit_code << ',' << o.wall_s << ',' << o.why << '\n';
+  out << "(experiment),1,0," << wall_s << ",\n";
+}
+
+namespace {
+std::map<std::string, StageOutcome> read_outcomes(const std::string& out_dir) {
+  std::map<std::string, StageOutcome> by_name;
+  std::ifstream in((fs::path(out_dir) / "stages.csv").string());
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    StageOutcome o;
+    std::string ok, code, wall;
+    std::getline(row, o.name, ',');
+    std::getline(row, ok, ',');
+    std::getline(row, code, ',');
+    std::getline(row, wall, ',');
+    std::getline(row, o.why);
+    o.ok = ok == "1";
+    o.exit_code = std::atoi(code.c_str());
+    o.wall_s = std::atof(wall.c_str());
+    by_name[o.name] = o;
+  }
+  return by_name;
+}
+}  // namespace
+
+std::vector<StageOutcome> finished_stages(const Plan& plan, const std::string& out_dir) {
+  const std::map<std::string, StageOutcome> recorded = read_outcomes(out_dir);
+  std::vector<StageOutcome> out;
+  for (const Stage& s : plan.stages) {
+    auto it = recorded.find(s.name);
+    StageOutcome o = it != recorded.end() ? it->second : StageOutcome{s.name, false, -1, "", "not run (no record in stages.csv)", 0.0};
+    o.log = (fs::path(out_dir) / s.name / "run.log").string();
+    out.push_back(o);
+  }
+  return out;
+}
+
+double recorded_wall_s(const std::string& out_dir) {
+  const std::map<std::string, StageOutcome> recorded = read_outcomes(out_dir);
+  auto it = recorded.find("(experiment)");
+  return it == recorded.end() ? 0.0 : it->second.wall_s;
+}
+
+}  // namespace purkinje::app

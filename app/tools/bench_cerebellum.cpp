@@ -1,0 +1,54 @@
+// `purkinje bench cerebellum`: the cerebellar controller's cost per tick, without the arm.
+#include <unistd.h>
+
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+
+#include "tools/commands.hpp"
+#include "purkinje/cerebellar/cerebellum_bench.hpp"
+
+namespace purkinje::app {
+
+namespace {
+
+// The same bench again under callgrind, without the worst-case bursts: every update() it
+// makes is one of the counted ticks.
+int print_instruction_count(double seconds, const std::string& engine, bool json) {
+  char exe[PATH_MAX] = {};
+  if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) throw std::runtime_error("cannot find /proc/self/exe");
+  char args[128];
+  std::snprintf(args, sizeof args, " bench cerebellum --seconds %.17g --engine %s --worst-bursts 0", seconds,
+                engine.c_str());
+  const auto ticks = static_cast<std::size_t>(std::lround(seconds / 0.002));
+  const cerebellar::InstructionCount n = cerebellar::count_update_instructions(std::string("'").append(exe).append("'") + args, ticks);
+  if (json)
+    std::printf("{\"engine\": \"%s\", \"instructions_per_tick\": %.0f, \"ticks\": %zu, \"instructions\": %llu}\n",
+                engine.c_str(), n.per_tick, n.ticks, static_cast<unsigned long long>(n.instructions));
+  else
+    std::printf("%s engine: %.0f instructions per tick in CerebellarController::update() (callgrind, %zu ticks)\n",
+                engine.c_str(), n.per_tick, n.ticks);
+  return 0;
+}
+
+}  // namespace
+
+int bench_cerebellum(const BenchCerebellumOptions& o) {
+  cerebellar::CerebellumBenchOptions options;
+  options.seconds = o.seconds;
+  options.engine = o.engine == "reference" ? cerebellar::EngineKind::kReference : cerebellar::EngineKind::kFast;
+  options.worst_case_bursts = o.worst_bursts;
+  try {
+    if (o.callgrind) return print_instruction_count(o.seconds, o.engine, o.json);
+    const cerebellar::CerebellumBenchResult r = cerebellar::run_cerebellum_bench(options);
+    std::fputs((o.json ? cerebellar::to_json(r) + "\n" : cerebellar::to_text(r)).c_str(), stdout);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "purkinje: bench cerebellum: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace purkinje::app

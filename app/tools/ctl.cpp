@@ -1,0 +1,57 @@
+// `purkinje ctl --run DIR ...`: the client side of a run's control socket (control_channel.hpp).
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tools/commands.hpp"
+#include "purkinje/services/control_channel.hpp"
+
+namespace purkinje::app {
+
+namespace {
+
+constexpr const char* kUsage = "expected status, stop, switch NAME or load PATH (or estop)";
+
+// The reply's verdict; the channel writes `"ok":true` or `"ok":false` first.
+bool reply_ok(const std::string& reply) { return reply.rfind("{\"ok\":true", 0) == 0; }
+
+}  // namespace
+
+int control_run(const std::string& run_dir, const std::vector<std::string>& words) {
+  const std::string verb = words.empty() ? "" : words.front();
+  const bool takes_argument = verb == "switch" || verb == "load";
+  if ((verb != "status" && verb != "stop" && verb != "estop" && !takes_argument) || words.size() != (takes_argument ? 2u : 1u)) {
+    std::string got;
+    for (const std::string& w : words) got += (got.empty() ? "" : " ") + w;
+    std::fprintf(stderr, "purkinje: ctl: %s, got '%s'\n", kUsage, got.c_str());
+    return 2;
+  }
+  std::string line = verb;
+  if (takes_argument) {
+    // A relative plugin path means the caller's folder, not the run's.
+    const std::string& a = words[1];
+    const bool is_path = a.find('/') != std::string::npos || (a.size() > 3 && a.compare(a.size() - 3, 3, ".so") == 0);
+    const std::string argument = verb == "load" && is_path ? std::filesystem::absolute(a).string() : a;
+    line += " " + argument;
+  }
+  const std::string socket = (std::filesystem::path(run_dir) / kControlSocketName).string();
+  std::error_code ec;
+  if (!std::filesystem::is_socket(socket, ec)) {
+    std::fprintf(stderr, "purkinje: ctl: no run at %s (no %s there: is `purkinje run --out %s` running?)\n",
+                 run_dir.c_str(), kControlSocketName, run_dir.c_str());
+    return 1;
+  }
+  std::string reply;
+  try {
+    reply = control_request(socket, line);
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "purkinje: ctl: %s\n", e.what());
+    return 1;
+  }
+  std::printf("%s\n", reply.c_str());
+  return reply_ok(reply) ? 0 : 1;
+}
+
+}  // namespace purkinje::app

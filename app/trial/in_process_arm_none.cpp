@@ -1,0 +1,11 @@
+#include "trial/in_process_arm.hpp"
+
+namespace purkinje::app {
+
+bool have_simulator() noexcept { return false; }
+
+std::unique_ptr<InProcessArm> make_in_process_arm(const sim::ArmConfig&) { throw NoSimulatorError(); }
+
+ForwardKinematics make_forward_kinematics(const sim::ArmConfig&) { return {}; }
+
+}  // namespace purkinje::app

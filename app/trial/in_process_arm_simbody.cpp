@@ -1,0 +1,94 @@
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include "trial/in_process_arm.hpp"
+#include "purkinje/sim/arm_model.hpp"
+#include "purkinje/sim/simbody_arm.hpp"
+#include "purkinje/sim/urdf_chain.hpp"
+
+namespace purkinje::app {
+namespace {
+
+class SimbodyInProcessArm final : public InProcessArm {
+ public:
+  explicit SimbodyInProcessArm(const sim::ArmConfig& config) : arm_(config) {
+    if (config.interaction_forces_csv.empty()) return;
+    const std::filesystem::path parent = std::filesystem::path(config.interaction_forces_csv).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);  // fopen names the failure
+    forces_csv_ = std::fopen(config.interaction_forces_csv.c_str(), "w");
+    if (forces_csv_ == nullptr)
+      throw std::runtime_error(config.interaction_forces_csv + ": cannot create: " + std::strerror(errno));
+    std::fprintf(forces_csv_, "%s\n", kInteractionForcesCsvHeader);
+    std::fflush(forces_csv_);
+  }
+  ~SimbodyInProcessArm() override {
+    if (forces_csv_ == nullptr) return;
+    if (trials_begun_ > 0) write_forces_row();
+    std::fclose(forces_csv_);
+  }
+  SimbodyInProcessArm(const SimbodyInProcessArm&) = delete;
+  SimbodyInProcessArm& operator=(const SimbodyInProcessArm&) = delete;
+
+  HardwareInterface& hardware() noexcept override { return arm_; }
+  void reset(const JointVector& q_rad) override { arm_.reset(q_rad); }
+  JointVector motor_torque_nm() const noexcept override { return arm_.motor_torque_nm(); }
+  std::array<double, 3> end_effector_position_m(const JointVector& q_rad) const override {
+    return arm_.model().end_effector_position_m(q_rad);
+  }
+
+  void begin_trial(const TrialPerturbations& now, const TrialPerturbations* before) override {
+    // A payload rebuilds the Simbody system: only touch it when the schedule changes it.
+    const auto same_payload = [&] {
+      if (before == nullptr) return !now.payload;
+      if (before->payload.has_value() != now.payload.has_value()) return false;
+      return !now.payload || (before->payload->mass_kg == now.payload->mass_kg &&
+                              before->payload->rod_length_m == now.payload->rod_length_m);
+    };
+    if (!same_payload()) arm_.set_payload(now.payload);
+    arm_.set_elastic_band(now.elastic_band);
+    arm_.set_push(now.push);
+    arm_.set_block(now.block);
+    arm_.set_guide(now.guide);
+    if (forces_csv_ != nullptr && trials_begun_ > 0) write_forces_row();
+    arm_.begin_trial();
+    ++trials_begun_;
+  }
+
+ private:
+  // Flushed at once, as trials.csv: a crash loses no finished trial.
+  void write_forces_row() {
+    const sim::InteractionForces& f = arm_.interaction_forces();
+    const double period_s = arm_.config().control_period_s;
+    std::fprintf(forces_csv_, "%llu", static_cast<unsigned long long>(trials_begun_ - 1));
+    for (const sim::ForceStats* s : {&f.block, &f.push, &f.guide})
+      std::fprintf(forces_csv_, ",%.6g,%.6g,%.6g", s->peak_n, s->mean_acting_n(),
+                   static_cast<double>(s->acting_samples) * period_s);
+    std::fputc('\n', forces_csv_);
+    std::fflush(forces_csv_);
+  }
+
+  sim::SimbodyArm arm_;
+  std::FILE* forces_csv_ = nullptr;
+  std::uint64_t trials_begun_ = 0;
+};
+
+}  // namespace
+
+bool have_simulator() noexcept { return true; }
+
+std::unique_ptr<InProcessArm> make_in_process_arm(const sim::ArmConfig& config) {
+  return std::make_unique<SimbodyInProcessArm>(config);
+}
+
+ForwardKinematics make_forward_kinematics(const sim::ArmConfig& config) {
+  auto model = std::make_shared<const sim::ArmModel>(
+      sim::load_urdf_chain(config.urdf_path, config.base_link, config.joints), config.s1_assist);
+  return [model](const JointVector& q) { return model->end_effector_position_m(q); };
+}
+
+}  // namespace purkinje::app
