@@ -28,6 +28,7 @@ add_library(purkinje_app STATIC
   run/start_approach.cpp
   tools/bench_dds.cpp
   tools/bench_cerebellum.cpp
+  tools/cerebellum_bench.cpp
   run/controller_factory.cpp
   run/run_events.cpp
   tools/ctl.cpp
@@ -42,7 +43,7 @@ add_library(purkinje_app STATIC
 )
 target_include_directories(purkinje_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(purkinje_app PUBLIC
-  purkinje::rt_core purkinje::json purkinje::sim_config purkinje::hal_dds purkinje_cerebellum_bench yaml-cpp)
+  purkinje::rt_core purkinje::json purkinje::sim_config purkinje::hal_dds purkinje::cerebellum yaml-cpp)
 if(TARGET purkinje::sim_simbody)
   target_sources(purkinje_app PRIVATE trial/in_process_arm_simbody.cpp tools/sim_commands.cpp tools/bench_loop.cpp tools/sim_robot.cpp)
   target_link_libraries(purkinje_app PUBLIC purkinje::sim_simbody purkinje::dynamics_validation)
@@ -58,6 +59,12 @@ target_compile_definitions(purkinje_app PRIVATE
   PURKINJE_SIMBODY_VERSION="${Simbody_VERSION}"
   PURKINJE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 add_library(purkinje::app ALIAS purkinje_app)
+# `purkinje bench cerebellum` reads the circle task's trajectory from the source tree.
+set_source_files_properties(tools/cerebellum_bench.cpp PROPERTIES
+  COMPILE_DEFINITIONS PURKINJE_TRAJECTORY_DIR="${PROJECT_SOURCE_DIR}/config/trajectories")
+# The same bench stand-alone (the board runs it from a copied tree): bench_cerebellum.
+add_executable(bench_cerebellum tools/bench_cerebellum_main.cpp)
+target_link_libraries(bench_cerebellum PRIVATE purkinje_app)
 
 add_executable(purkinje main.cpp)
 target_link_libraries(purkinje PRIVATE purkinje_app CLI11::CLI11)

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "tools/commands.hpp"
-#include "purkinje/cerebellar/cerebellum_bench.hpp"
+#include "tools/cerebellum_bench.hpp"
 
 namespace purkinje::app {
 

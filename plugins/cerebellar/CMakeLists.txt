@@ -22,14 +22,6 @@ set_target_properties(purkinje_cerebellum PROPERTIES POSITION_INDEPENDENT_CODE O
 set_source_files_properties(src/cerebellar_network.cpp src/fast_network.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 add_library(purkinje::cerebellum ALIAS purkinje_cerebellum)
 
-# `purkinje bench cerebellum` (the app links it): the controller alone on the circle task.
-add_library(purkinje_cerebellum_bench STATIC src/cerebellum_bench.cpp)
-target_link_libraries(purkinje_cerebellum_bench PUBLIC purkinje_cerebellum)
-target_compile_definitions(purkinje_cerebellum_bench PRIVATE
-  PURKINJE_TRAJECTORY_DIR="${PROJECT_SOURCE_DIR}/config/trajectories")
-add_executable(bench_cerebellum bench/bench_cerebellum_main.cpp)
-target_link_libraries(bench_cerebellum PRIVATE purkinje_cerebellum_bench)
-
 purkinje_add_controller_plugin(cerebellar src/plugin.cpp)
 target_link_libraries(purkinje_controller_cerebellar PRIVATE purkinje_cerebellum)
 

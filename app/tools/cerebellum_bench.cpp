@@ -1,4 +1,4 @@
-#include "purkinje/cerebellar/cerebellum_bench.hpp"
+#include "tools/cerebellum_bench.hpp"
 
 #include <sys/resource.h>
 #include <unistd.h>

@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "purkinje/cerebellar/cerebellum_bench.hpp"
+#include "tools/cerebellum_bench.hpp"
 
 int main(int argc, char** argv) {
   using namespace purkinje::cerebellar;
