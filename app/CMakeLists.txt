@@ -1,5 +1,6 @@
-# The `purkinje` program: the one place that composes the loop, the arm, the plugins,
-# the YAML configuration and the outputs. Its pieces form a library the tests link.
+# The `purkinje` program: the one place that composes the loop, the arm, the plugins, the YAML
+# configuration and the outputs. One static library per room, each linking only the rooms
+# above it (config, trial, run, then experiment and tools); main.cpp is the command line.
 # Without the simulator (PURKINJE_BUILD_SIM=OFF, the aarch64 board) it runs robots over DDS:
 # the Simbody files below are left out and PURKINJE_WITH_SIM is not defined.
 if(NOT TARGET purkinje::hal_dds)
@@ -11,62 +12,92 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Simbody QUIET)  # only for the version string in summary.json
 
-add_library(purkinje_app STATIC
+# config/: the YAML reader and the task, arm and DDS files; where the config folder is.
+add_library(purkinje_app_config STATIC
   config/yaml_reader.cpp
   config/arm_config_file.cpp
   config/task_config.cpp
+  config/dds_config_file.cpp
+  config/config_paths.cpp)
+target_include_directories(purkinje_app_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(purkinje_app_config PUBLIC
+  purkinje::types purkinje::plugin_api purkinje::sim_config purkinje::hal_dds yaml-cpp CLI11::CLI11)
+# The compiled-in config folder is the source tree's; a copied program finds
+# <exe>/../share/purkinje/config instead (config_paths.cpp), where install puts it.
+target_compile_definitions(purkinje_app_config PRIVATE PURKINJE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+if(TARGET purkinje::sim_simbody)
+  target_compile_definitions(purkinje_app_config PUBLIC PURKINJE_WITH_SIM)
+endif()
+
+# trial/: what a trial plays and how it is scored; the in-process arm it runs on.
+add_library(purkinje_app_trial STATIC
   trial/trajectory.cpp
   trial/trial_order.cpp
-  trial/trial_metrics.cpp
+  trial/trial_metrics.cpp)
+target_link_libraries(purkinje_app_trial PUBLIC purkinje_app_config purkinje::loop)
+if(TARGET purkinje::sim_simbody)
+  target_sources(purkinje_app_trial PRIVATE trial/in_process_arm_simbody.cpp)
+  target_link_libraries(purkinje_app_trial PUBLIC purkinje::sim_simbody)
+else()
+  target_sources(purkinje_app_trial PRIVATE trial/in_process_arm_none.cpp)
+endif()
+
+# run/: `purkinje run`, its checkpoints and its outputs.
+add_library(purkinje_app_run STATIC
+  run/run_task.cpp
+  run/run_cli.cpp
+  run/controller_factory.cpp
+  run/run_events.cpp
+  run/start_approach.cpp
+  run/checkpoint.cpp
+  run/checkpoint_resume.cpp
   run/trials_csv.cpp
   run/run_summary.cpp
   run/plots.cpp
-  run/progress.cpp
-  run/run_task.cpp
-  tools/commands.cpp
-  config/dds_config_file.cpp
-  run/start_approach.cpp
-  tools/bench_dds.cpp
-  tools/bench_cerebellum.cpp
-  tools/cerebellum_bench.cpp
-  run/controller_factory.cpp
-  run/run_events.cpp
-  tools/ctl.cpp
+  run/progress.cpp)
+target_link_libraries(purkinje_app_run PUBLIC purkinje_app_trial purkinje::rt_core purkinje::json purkinje::hal_dds)
+target_compile_definitions(purkinje_app_run PRIVATE
+  PURKINJE_VERSION="${PROJECT_VERSION}"
+  PURKINJE_YAML_CPP_VERSION="${yaml-cpp_VERSION}"
+  PURKINJE_SIMBODY_VERSION="${Simbody_VERSION}")
+
+# experiment/: `purkinje experiment paper`.
+add_library(purkinje_app_experiment STATIC
   experiment/experiment_command.cpp
   experiment/plan.cpp
   experiment/runner.cpp
   experiment/report.cpp
-  experiment/figures.cpp
-  run/checkpoint.cpp
-  run/checkpoint_resume.cpp
-  tools/soak.cpp
-)
-target_include_directories(purkinje_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(purkinje_app PUBLIC
-  purkinje::rt_core purkinje::json purkinje::sim_config purkinje::hal_dds purkinje::cerebellum yaml-cpp)
+  experiment/figures.cpp)
+target_link_libraries(purkinje_app_experiment PUBLIC purkinje_app_run)
+
+# tools/: plugins, bench, soak, ctl, sim-robot, validate-dynamics.
+add_library(purkinje_app_tools STATIC
+  tools/tools_cli.cpp
+  tools/commands.cpp
+  tools/bench_dds.cpp
+  tools/bench_cerebellum.cpp
+  tools/cerebellum_bench.cpp
+  tools/ctl.cpp
+  tools/soak.cpp)
+target_link_libraries(purkinje_app_tools PUBLIC purkinje_app_run purkinje::cerebellum)
 if(TARGET purkinje::sim_simbody)
-  target_sources(purkinje_app PRIVATE trial/in_process_arm_simbody.cpp tools/sim_commands.cpp tools/bench_loop.cpp tools/sim_robot.cpp)
-  target_link_libraries(purkinje_app PUBLIC purkinje::sim_simbody purkinje::dynamics_validation)
-  target_compile_definitions(purkinje_app PUBLIC PURKINJE_WITH_SIM)
-else()
-  target_sources(purkinje_app PRIVATE trial/in_process_arm_none.cpp)
+  target_sources(purkinje_app_tools PRIVATE tools/sim_commands.cpp tools/bench_loop.cpp tools/sim_robot.cpp)
+  target_link_libraries(purkinje_app_tools PUBLIC purkinje::dynamics_validation)
 endif()
-# The compiled-in config folder is the source tree's; a copied program finds
-# <exe>/../share/purkinje/config instead (config paths), where install puts it.
-target_compile_definitions(purkinje_app PRIVATE
-  PURKINJE_VERSION="${PROJECT_VERSION}"
-  PURKINJE_YAML_CPP_VERSION="${yaml-cpp_VERSION}"
-  PURKINJE_SIMBODY_VERSION="${Simbody_VERSION}"
-  PURKINJE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-add_library(purkinje::app ALIAS purkinje_app)
 # `purkinje bench cerebellum` reads the circle task's trajectory from the source tree.
 set_source_files_properties(tools/cerebellum_bench.cpp PROPERTIES
   COMPILE_DEFINITIONS PURKINJE_TRAJECTORY_DIR="${PROJECT_SOURCE_DIR}/config/trajectories")
-# The same bench stand-alone (the board runs it from a copied tree): bench_cerebellum.
-add_executable(bench_cerebellum tools/bench_cerebellum_main.cpp)
-target_link_libraries(bench_cerebellum PRIVATE purkinje_app)
+
+# Every room, for the tests.
+add_library(purkinje_app INTERFACE)
+target_link_libraries(purkinje_app INTERFACE purkinje_app_experiment purkinje_app_tools)
+add_library(purkinje::app ALIAS purkinje_app)
 
 add_executable(purkinje main.cpp)
-target_link_libraries(purkinje PRIVATE purkinje_app CLI11::CLI11)
+target_link_libraries(purkinje PRIVATE purkinje_app)
 install(TARGETS purkinje RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/purkinje/config)
+
+# The cerebellum bench stand-alone (the board runs it from a copied tree): bench_cerebellum.
+add_executable(bench_cerebellum tools/bench_cerebellum_main.cpp)
+target_link_libraries(bench_cerebellum PRIVATE purkinje_app_tools)

@@ -1,9 +1,13 @@
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
-#include "tools/commands.hpp"
 #include "config/config_error.hpp"
+#include "config/config_paths.hpp"
+#include "config/exit_code.hpp"
 #include "experiment/experiment_command.hpp"
 #include "experiment/plan.hpp"
 #include "experiment/report.hpp"
@@ -16,11 +20,9 @@ int experiment_paper(const ExperimentOptions& options) {
   namespace fs = std::filesystem;
   std::string out_dir = options.out_dir;
   if (out_dir.empty()) out_dir = "runs/paper-" + timestamp();
-  // config/ of the source tree (or of the install), where default_arm_file() finds the arm.
-  const std::string config_dir = fs::path(default_arm_file()).parent_path().parent_path().string();
   Plan plan;
   try {
-    plan = make_plan(config_dir, out_dir, options.quick);
+    plan = make_plan(config_dir(), out_dir, options.quick);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "purkinje: %s\n", e.what());
     return 2;
@@ -59,6 +61,20 @@ int experiment_paper(const ExperimentOptions& options) {
   std::fprintf(stderr, "purkinje: %s in %.0f s: %s\n", all_ok ? "experiment done" : "experiment done with FAILED stages",
                run.wall_s, (fs::path(out_dir) / "RESULTS.md").string().c_str());
   return all_ok ? 0 : 1;
+}
+
+void add_experiment_commands(CLI::App& app) {
+  auto options = std::make_shared<ExperimentOptions>();
+  CLI::App* experiment = app.add_subcommand("experiment", "Reproduce a paper's experiments");
+  experiment->require_subcommand(1);
+  CLI::App* paper = experiment->add_subcommand(
+      "paper", "Abadia et al. Sec. III on the simulated arm, both controllers; writes RESULTS.md and results/*.png");
+  paper->add_option("--out", options->out_dir, "Output folder (default: runs/paper-<timestamp>)");
+  paper->add_flag("--quick", options->quick, "A short version (few trials, a reduced network), for CI");
+  paper->add_option("--jobs", options->jobs, "Stages run in parallel (child processes)")->check(CLI::Range(1, 64));
+  paper->add_flag("--report-only", options->report_only, "Only rewrite RESULTS.md from the stages already in --out");
+  paper->add_flag("--resume", options->resume, "Keep the stages --out records as done; run the others");
+  paper->callback([options] { exit_with(experiment_paper(*options)); });
 }
 
 }  // namespace purkinje::app

@@ -5,6 +5,10 @@
 
 #include <string>
 
+namespace CLI {
+class App;
+}
+
 namespace purkinje::app {
 
 struct ExperimentOptions {
@@ -18,5 +22,8 @@ struct ExperimentOptions {
 // Exit 0 when every stage ran and the report was written; 1 when a stage failed (the report
 // is still written from what exists); 2 on a configuration error.
 int experiment_paper(const ExperimentOptions& options);
+
+// `experiment paper` on the command line.
+void add_experiment_commands(CLI::App& app);
 
 }  // namespace purkinje::app

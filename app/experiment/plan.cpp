@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "config/config_error.hpp"
-#include "trial/in_process_arm.hpp"
+#include "trial/forward_kinematics.hpp"
 #include "trial/trajectory.hpp"
 
 namespace purkinje::app {

@@ -6,10 +6,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "experiment/stage_csv.hpp"
-#include "experiment/figures.hpp"
-#include "trial/in_process_arm.hpp"
 #include "config/task_config.hpp"
+#include "experiment/figures.hpp"
+#include "experiment/stage_csv.hpp"
+#include "trial/forward_kinematics.hpp"
 
 namespace purkinje::app {
 

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <string>
 
-#include "run/checkpoint.hpp"
 #include "purkinje/plugin_api/controller_interface.hpp"
+#include "run/checkpoint.hpp"
 #include "run/run_options.hpp"
 #include "run/run_summary.hpp"
 

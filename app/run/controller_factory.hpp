@@ -5,10 +5,10 @@
 
 #include <string>
 
-#include "purkinje/plugin_api/controller_interface.hpp"
-#include "purkinje/hal_api/hardware_interface.hpp"
-#include "purkinje/services/plugin_loader.hpp"
 #include "config/task_config.hpp"
+#include "purkinje/hal_api/hardware_interface.hpp"
+#include "purkinje/plugin_api/controller_interface.hpp"
+#include "purkinje/services/plugin_loader.hpp"
 #include "trial/trajectory.hpp"
 
 namespace purkinje::app {

@@ -3,13 +3,12 @@
 // Off-RT, after the run. A missing gnuplot is a warning, never an error.
 #pragma once
 
-#include <array>
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <vector>
 
 #include "purkinje/types/joint_types.hpp"
+#include "trial/forward_kinematics.hpp"
 
 namespace purkinje::app {
 
@@ -28,8 +27,6 @@ std::vector<TrialTrace> read_telemetry_traces(const std::string& csv_path, const
                                               const std::vector<std::string>& joint_names);
 
 bool gnuplot_available();
-
-using ForwardKinematics = std::function<std::array<double, 3>(const JointVector&)>;
 
 // Writes mae.png and, given traces (first, last), joints_first.png, joints_last.png and
 // ee_path.png (only given fk), plus the data and the script beside them. Returns the PNGs written;

@@ -6,10 +6,10 @@
 #include <utility>
 #include <vector>
 
+#include "config/task_config.hpp"
+#include "purkinje/loop/tick_stats.hpp"
 #include "purkinje/services/plugin_loader.hpp"
 #include "purkinje/services/rt_setup.hpp"
-#include "purkinje/loop/tick_stats.hpp"
-#include "config/task_config.hpp"
 #include "trial/trial_metrics.hpp"
 
 namespace purkinje::app {

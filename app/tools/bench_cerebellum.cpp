@@ -7,8 +7,8 @@
 #include <exception>
 #include <stdexcept>
 
-#include "tools/commands.hpp"
 #include "tools/cerebellum_bench.hpp"
+#include "tools/commands.hpp"
 
 namespace purkinje::app {
 

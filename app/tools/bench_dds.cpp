@@ -3,11 +3,11 @@
 #include <cstdio>
 #include <exception>
 
-#include "tools/commands.hpp"
 #include "config/config_error.hpp"
 #include "config/dds_config_file.hpp"
-#include "run/json_writer.hpp"
 #include "purkinje/hal/dds_round_trip.hpp"
+#include "run/json_writer.hpp"
+#include "tools/commands.hpp"
 
 namespace purkinje::app {
 

@@ -11,15 +11,15 @@
 #include <stdexcept>
 #include <vector>
 
-#include "tools/commands.hpp"
 #include "config/config_error.hpp"
-#include "run/controller_factory.hpp"
-#include "trial/in_process_arm.hpp"
-#include "run/json_writer.hpp"
-#include "trial/metrics_observer.hpp"
+#include "config/config_paths.hpp"
+#include "config/task_config.hpp"
 #include "purkinje/cerebellar/cerebellar_controller.hpp"
 #include "purkinje/loop/control_loop.hpp"
-#include "config/task_config.hpp"
+#include "run/controller_factory.hpp"
+#include "run/json_writer.hpp"
+#include "trial/in_process_arm.hpp"
+#include "trial/metrics_observer.hpp"
 #include "trial/trajectory.hpp"
 #include "trial/trial_order.hpp"
 #include "trial/trial_reference.hpp"
@@ -136,11 +136,7 @@ int fail(int code, const std::string& message) {
 }  // namespace
 
 int bench_loop(const BenchLoopOptions& options) {
-  // The task file sits beside the arm file the program finds (source tree or install).
-  const std::string task_file =
-      options.task_file.empty()
-          ? (std::filesystem::path(default_arm_file()).parent_path().parent_path() / "tasks" / "circle.yaml").string()
-          : options.task_file;
+  const std::string task_file = options.task_file.empty() ? default_task_file() : options.task_file;
   TaskConfig task;
   Trajectory trajectory;
   std::unique_ptr<InProcessArm> arm;

@@ -30,9 +30,4 @@ int bench_cerebellum(const BenchCerebellumOptions& options);
 // "ok":true, 1 when it says false or no run serves DIR, 2 on a malformed request.
 int control_run(const std::string& run_dir, const std::vector<std::string>& words);
 
-// Default files of the source tree (the program is run from its build tree).
-std::string default_arm_file();
-std::string default_urdf_file();
-std::string default_dds_file();
-
 }  // namespace purkinje::app

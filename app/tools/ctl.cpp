@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "tools/commands.hpp"
 #include "purkinje/services/control_channel.hpp"
+#include "tools/commands.hpp"
 
 namespace purkinje::app {
 

@@ -6,9 +6,9 @@
 
 #include "config/arm_config_file.hpp"
 #include "config/config_error.hpp"
-#include "run/json_writer.hpp"
 #include "purkinje/sim/dynamics_validation.hpp"
 #include "purkinje/sim/sim_bench.hpp"
+#include "run/json_writer.hpp"
 
 namespace purkinje::app {
 namespace {

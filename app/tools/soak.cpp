@@ -11,12 +11,12 @@
 #include <fstream>
 #include <vector>
 
+#include "config/config_paths.hpp"
+#include "config/task_config.hpp"
 #include "run/checkpoint.hpp"
-#include "tools/commands.hpp"
 #include "run/json_writer.hpp"
 #include "run/run_options.hpp"
 #include "run/run_summary.hpp"
-#include "config/task_config.hpp"
 
 namespace purkinje::app {
 
@@ -189,8 +189,7 @@ int soak(const SoakOptions& options) {
   }
   SoakHooks hooks(options, out_dir);
   RunOptions run;
-  run.task_path = options.task_file.empty() ? (fs::path(default_arm_file()).parent_path().parent_path() / "tasks" / "circle.yaml").string()
-                                            : options.task_file;
+  run.task_path = options.task_file.empty() ? default_task_file() : options.task_file;
   run.controller = "cerebellar";
   run.out_dir = out_dir;
   run.telemetry = TelemetryMode::kNone;

@@ -6,10 +6,9 @@
 #include <memory>
 #include <stdexcept>
 
-#include "run/plots.hpp"
+#include "config/task_config.hpp"
 #include "purkinje/hal_api/hardware_interface.hpp"
 #include "purkinje/types/joint_types.hpp"
-#include "config/task_config.hpp"
 
 namespace purkinje::app {
 
@@ -40,9 +39,5 @@ bool have_simulator() noexcept;
 
 // Throws NoSimulatorError without the simulator, std::exception on a bad arm.
 std::unique_ptr<InProcessArm> make_in_process_arm(const sim::ArmConfig& config);
-
-// The arm's end-effector position from its URDF, for the plots over DDS; empty (no ee_path
-// plot) without the simulator. Throws std::exception on a bad URDF.
-ForwardKinematics make_forward_kinematics(const sim::ArmConfig& config);
 
 }  // namespace purkinje::app

@@ -1,3 +1,4 @@
+#include "trial/forward_kinematics.hpp"
 #include "trial/in_process_arm.hpp"
 
 namespace purkinje::app {

@@ -5,10 +5,11 @@
 #include <memory>
 #include <stdexcept>
 
-#include "trial/in_process_arm.hpp"
 #include "purkinje/sim/arm_model.hpp"
 #include "purkinje/sim/simbody_arm.hpp"
 #include "purkinje/sim/urdf_chain.hpp"
+#include "trial/forward_kinematics.hpp"
+#include "trial/in_process_arm.hpp"
 
 namespace purkinje::app {
 namespace {

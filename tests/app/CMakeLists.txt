@@ -3,6 +3,10 @@ if(NOT TARGET purkinje::app)
   return()
 endif()
 
+# Every room of app/ includes only the rooms above it.
+add_test(NAME app.rooms_include_only_rooms_above
+  COMMAND ${CMAKE_COMMAND} -DAPP_DIR=${PROJECT_SOURCE_DIR}/app -P ${CMAKE_CURRENT_SOURCE_DIR}/room_includes.cmake)
+
 # The program as the board runs it (the aarch64 preset: under qemu, no simulator): it starts,
 # and it finds the three plugins the build made.
 if(NOT TARGET purkinje::sim_simbody)

@@ -19,9 +19,9 @@
 #include "config/config_error.hpp"
 #include "config/dds_config_file.hpp"
 #include "program_runner.hpp"
-#include "tools/sim_robot.hpp"
 #include "run/start_approach.hpp"
 #include "temp_dir.hpp"
+#include "tools/sim_robot.hpp"
 
 namespace {
 

@@ -16,12 +16,12 @@
 #include <vector>
 
 #include "alloc_guard.hpp"
-#include "run/controller_factory.hpp"
+#include "config/task_config.hpp"
+#include "purkinje/hal/mock_hardware.hpp"
 #include "purkinje/loop/control_loop.hpp"
 #include "purkinje/services/controller_manager.hpp"
-#include "purkinje/hal/mock_hardware.hpp"
 #include "purkinje/sim/simbody_arm.hpp"
-#include "config/task_config.hpp"
+#include "run/controller_factory.hpp"
 #include "trial/trajectory.hpp"
 #include "trial/trial_order.hpp"
 #include "trial/trial_reference.hpp"
