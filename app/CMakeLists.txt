@@ -18,7 +18,8 @@ add_library(purkinje_app_config STATIC
   config/arm_config_file.cpp
   config/task_config.cpp
   config/dds_config_file.cpp
-  config/config_paths.cpp)
+  config/config_paths.cpp
+  config/exit_code.cpp)
 target_include_directories(purkinje_app_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(purkinje_app_config PUBLIC
   purkinje::types purkinje::plugin_api purkinje::sim_config purkinje::hal_dds yaml-cpp CLI11::CLI11)

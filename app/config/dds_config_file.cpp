@@ -102,7 +102,7 @@ DdsFile load_dds_file(const std::string& path) {
   root.reject_unknown_keys();
   try {
     hal::validate(c);  // what the reader above cannot see; the message names the field
-  } catch (const std::invalid_argument& e) {
+  } catch (const ConfigError& e) {
     throw ConfigError(path + ": " + e.what());
   }
   return f;

@@ -232,7 +232,7 @@ TaskConfig load_task(const std::string& path) {
         loop->integer("overrun_fault_ticks", task.overrun_fault_ticks, 0, 1'000'000));
     loop->reject_unknown_keys();
   }
-  // Every 25 trials by default: a crash loses at most 25 trials (50 s on the circle) of learning.
+  // Every 100 trials by default (task_config.hpp says why): a crash loses at most 100 trials.
   if (std::optional<YamlMap> checkpoint = root.optional_map("checkpoint")) {
     task.checkpoint_every_trials = static_cast<std::uint64_t>(checkpoint->integer(
         "every_trials", static_cast<std::int64_t>(task.checkpoint_every_trials), 0, static_cast<std::int64_t>(kMaxTrials)));

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "config/config_error.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje::app {
 

@@ -5,13 +5,13 @@
 #include <filesystem>
 #include <memory>
 
-#include "config/config_error.hpp"
 #include "config/config_paths.hpp"
 #include "config/exit_code.hpp"
 #include "experiment/experiment_command.hpp"
 #include "experiment/plan.hpp"
 #include "experiment/report.hpp"
 #include "experiment/runner.hpp"
+#include "purkinje/types/error.hpp"
 #include "run/run_options.hpp"
 
 namespace purkinje::app {
@@ -24,8 +24,7 @@ int experiment_paper(const ExperimentOptions& options) {
   try {
     plan = make_plan(config_dir(), out_dir, options.quick);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "purkinje: %s\n", e.what());
-    return 2;
+    return report_error(e);
   }
   std::error_code ec;
   fs::create_directories(out_dir, ec);

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "config/config_error.hpp"
+#include "purkinje/types/error.hpp"
 #include "trial/forward_kinematics.hpp"
 #include "trial/trajectory.hpp"
 

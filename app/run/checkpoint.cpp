@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "purkinje/types/error.hpp"
 #include "purkinje/types/fnv1a64.hpp"
 
 namespace purkinje::app {
@@ -29,11 +30,11 @@ std::string errno_text() { return std::strerror(errno); }
 
 void fsync_path(const std::string& path, int flags) {
   const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
-  if (fd < 0) throw std::runtime_error(path + ": cannot open to sync: " + errno_text());
+  if (fd < 0) throw ResourceError(path + ": cannot open to sync: " + errno_text());
   const int synced = ::fsync(fd);
   const std::string why = errno_text();
   ::close(fd);
-  if (synced != 0) throw std::runtime_error(path + ": fsync failed: " + why);
+  if (synced != 0) throw ResourceError(path + ": fsync failed: " + why);
 }
 
 std::string folder_of(const std::string& path) {
@@ -147,14 +148,14 @@ std::string hex64(std::uint64_t value) {
 
 std::uint64_t file_fnv1a64(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open for reading");
+  if (!in) throw ResourceError(path + ": cannot open for reading");
   std::uint64_t hash = kFnv1a64Offset;
   std::vector<char> buffer(1 << 16);  // below malloc's mmap threshold: reused, not mapped anew
   while (in) {
     in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
     hash = fnv1a64(buffer.data(), static_cast<std::size_t>(in.gcount()), hash);
   }
-  if (in.bad()) throw std::runtime_error(path + ": read failed");
+  if (in.bad()) throw ResourceError(path + ": read failed");
   return hash;
 }
 
@@ -166,7 +167,7 @@ void sync_file_and_folder(const std::string& path) {
 void write_file_atomically(const std::string& path, const std::string& bytes) {
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(tmp + ": cannot create: " + errno_text());
+  if (fd < 0) throw ResourceError(tmp + ": cannot create: " + errno_text());
   std::size_t written = 0;
   while (written < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
@@ -174,15 +175,15 @@ void write_file_atomically(const std::string& path, const std::string& bytes) {
     if (n <= 0) {
       const std::string why = errno_text();
       ::close(fd);
-      throw std::runtime_error(tmp + ": write failed (disk full?): " + why);
+      throw ResourceError(tmp + ": write failed (disk full?): " + why);
     }
     written += static_cast<std::size_t>(n);
   }
   const int synced = ::fsync(fd);
   const std::string why = errno_text();
   ::close(fd);
-  if (synced != 0) throw std::runtime_error(tmp + ": fsync failed: " + why);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename " + tmp + ": " + errno_text());
+  if (synced != 0) throw ResourceError(tmp + ": fsync failed: " + why);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) throw ResourceError(path + ": cannot rename " + tmp + ": " + errno_text());
   fsync_path(folder_of(path), O_RDONLY | O_DIRECTORY);
 }
 

@@ -7,8 +7,9 @@
 #pragma once
 
 #include <cstdint>
-#include <stdexcept>
 #include <string>
+
+#include "purkinje/types/error.hpp"
 
 namespace purkinje::app {
 
@@ -18,10 +19,10 @@ inline constexpr const char* kCheckpointProgressName = "progress.txt";
 inline constexpr std::uint64_t kCheckpointFormatVersion = 1;
 
 std::string hex64(std::uint64_t value);
-// FNV-1a 64 of a whole file; throws std::runtime_error naming it when it cannot be read.
+// FNV-1a 64 of a whole file; throws ResourceError naming it when it cannot be read.
 std::uint64_t file_fnv1a64(const std::string& path);
 
-// Writes `bytes` to `path` atomically; throws std::runtime_error naming the path.
+// Writes `bytes` to `path` atomically; throws ResourceError naming the path.
 void write_file_atomically(const std::string& path, const std::string& bytes);
 // fsyncs a file already written (e.g. by a plugin's save_state) and its folder.
 void sync_file_and_folder(const std::string& path);
@@ -49,11 +50,6 @@ struct CheckpointProgress {
   std::string state_file;        // in the checkpoint folder; empty: the controller has none
   std::uint64_t state_fnv = 0;
   std::uint64_t resumes = 0;     // how often the run was resumed before this checkpoint
-};
-
-class CheckpointError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 void write_run_record(const std::string& run_dir, const RunRecord& record);

@@ -33,7 +33,7 @@ std::uint64_t restore_controller_state(const std::string& run_dir, const Checkpo
                                        Controller& controller);
 
 // Saves the controller's state and `progress` (state_file and state_fnv filled in here) into
-// DIR/checkpoint/, atomically, then removes the older state files. Throws std::runtime_error.
+// DIR/checkpoint/, atomically, then removes the older state files. Throws ResourceError.
 void write_checkpoint(const std::string& run_dir, const Controller& controller, CheckpointProgress progress);
 
 // write_checkpoint between trials; a failure is recorded in `totals` (kind checkpoint_failed)

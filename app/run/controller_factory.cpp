@@ -1,6 +1,6 @@
 #include "run/controller_factory.hpp"
 
-#include "config/config_error.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje::app {
 

@@ -1,3 +1,4 @@
+#include "purkinje/types/error.hpp"
 #include "run/plots.hpp"
 
 #include <unistd.h>
@@ -57,7 +58,7 @@ std::vector<TrialTrace> read_telemetry_traces(const std::string& csv_path, const
                                               std::size_t samples_per_trial, double period_s,
                                               const std::vector<std::string>& joint_names) {
   std::ifstream in(csv_path);
-  if (!in) throw std::runtime_error(csv_path + ": cannot open the telemetry");
+  if (!in) throw ResourceError(csv_path + ": cannot open the telemetry");
   std::string line;
   std::getline(in, line);
   std::map<std::string, std::size_t> column;
@@ -68,7 +69,7 @@ std::vector<TrialTrace> read_telemetry_traces(const std::string& csv_path, const
   }
   const auto index_of = [&](const std::string& name) {
     auto it = column.find(name);
-    if (it == column.end()) throw std::runtime_error(csv_path + ": no column '" + name + "' in the header");
+    if (it == column.end()) throw ResourceError(csv_path + ": no column '" + name + "' in the header");
     return it->second;
   };
   const std::size_t tick_col = index_of("tick");

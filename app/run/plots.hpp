@@ -21,7 +21,7 @@ struct TrialTrace {
 
 // The rows of the given trials from telemetry.csv (columns tick, q_<joint>, q_des_<joint>), for
 // every joint named (up to kMaxJoints).
-// Throws std::runtime_error naming the file on a missing column.
+// Throws ResourceError naming the file on a missing column.
 std::vector<TrialTrace> read_telemetry_traces(const std::string& csv_path, const std::vector<std::uint64_t>& trials,
                                               std::size_t samples_per_trial, double period_s,
                                               const std::vector<std::string>& joint_names);

@@ -12,7 +12,6 @@
 #include <memory>
 #include <stdexcept>
 
-#include "config/config_error.hpp"
 #include "config/dds_config_file.hpp"
 #include "config/task_config.hpp"
 #include "purkinje/hal/dds_hardware.hpp"
@@ -22,6 +21,8 @@
 #include "purkinje/services/plugin_loader.hpp"
 #include "purkinje/services/rt_setup.hpp"
 #include "purkinje/services/telemetry_logger.hpp"
+#include "purkinje/types/error.hpp"
+#include "purkinje/types/error.hpp"
 #include "run/checkpoint_resume.hpp"
 #include "run/controller_factory.hpp"
 #include "run/plots.hpp"
@@ -434,7 +435,7 @@ int run_task(const RunOptions& requested) {
         StartApproach approach(start.position_rad, ramp_s);
         approach.configure(config);
         const Status set = loop.set_controller(&approach);
-        if (!set) throw std::runtime_error(std::string("start approach: ") + set.message);
+        if (!set) throw LoopError(std::string("start approach: ") + set.message);
         const auto ticks =
             static_cast<std::uint64_t>(std::ceil((ramp_s + dds_file.approach.settle_s) / task.sample_period_s));
         std::fprintf(stderr, "purkinje: moving to the start pose (%.1f s ramp, %.1f s settle)\n", ramp_s,

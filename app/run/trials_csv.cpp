@@ -1,3 +1,4 @@
+#include "purkinje/types/error.hpp"
 #include "run/trials_csv.hpp"
 
 #include <fcntl.h>
@@ -53,14 +54,14 @@ TrialsCsvRow parse_row(const std::string& line, bool& ok) {
 
 TrialsCsv::TrialsCsv(std::string path, std::string task) : path_(std::move(path)), task_(std::move(task)) {
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error(path_ + ": cannot create: " + std::strerror(errno));
+  if (fd_ < 0) throw ResourceError(path_ + ": cannot create: " + std::strerror(errno));
   write_whole(std::string(kTrialsCsvHeader) + "\n");
 }
 
 TrialsCsv::TrialsCsv(std::string path, std::string task, std::uint64_t keep_trials)
     : path_(std::move(path)), task_(std::move(task)) {
   std::ifstream in(path_, std::ios::binary);
-  if (!in) throw std::runtime_error(path_ + ": cannot open to resume: " + std::strerror(errno));
+  if (!in) throw ResourceError(path_ + ": cannot open to resume: " + std::strerror(errno));
   std::stringstream s;
   s << in.rdbuf();
   const std::string text = s.str();
@@ -69,27 +70,27 @@ TrialsCsv::TrialsCsv(std::string path, std::string task, std::uint64_t keep_tria
   std::istringstream lines(whole == std::string::npos ? std::string() : text.substr(0, whole + 1));
   std::string line;
   if (!std::getline(lines, line) || line != kTrialsCsvHeader)
-    throw std::runtime_error(path_ + ":1: expected the header '" + std::string(kTrialsCsvHeader) + "'");
+    throw CheckpointError(path_ + ":1: expected the header '" + std::string(kTrialsCsvHeader) + "'");
   std::string kept_text = line + "\n";
   for (std::size_t number = 2; kept_.size() < keep_trials && std::getline(lines, line); ++number) {
     bool ok = true;
     TrialsCsvRow row = parse_row(line, ok);
     if (!ok || row.trial != kept_.size())
-      throw std::runtime_error(path_ + ":" + std::to_string(number) + ": expected the row of trial " +
+      throw CheckpointError(path_ + ":" + std::to_string(number) + ": expected the row of trial " +
                                std::to_string(kept_.size()) + " (" + std::to_string(kColumns) + " columns as the header), got '" +
                                line + "'");
     kept_.push_back(std::move(row));
     kept_text += line + "\n";
   }
   if (kept_.size() < keep_trials)
-    throw std::runtime_error(path_ + ": " + std::to_string(kept_.size()) + " trial rows, expected at least " +
+    throw CheckpointError(path_ + ": " + std::to_string(kept_.size()) + " trial rows, expected at least " +
                              std::to_string(keep_trials) + " (the checkpoint's trials)");
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
-  if (fd_ < 0) throw std::runtime_error(path_ + ": cannot open to resume: " + std::strerror(errno));
+  if (fd_ < 0) throw ResourceError(path_ + ": cannot open to resume: " + std::strerror(errno));
   // Rows after the checkpoint are cut: the resumed run plays those trials again.
   if (::ftruncate(fd_, static_cast<off_t>(kept_text.size())) != 0 ||
       ::lseek(fd_, 0, SEEK_END) < 0)
-    throw std::runtime_error(path_ + ": cannot cut the rows after the checkpoint: " + std::strerror(errno));
+    throw ResourceError(path_ + ": cannot cut the rows after the checkpoint: " + std::strerror(errno));
 }
 
 TrialsCsv::~TrialsCsv() {
@@ -103,7 +104,7 @@ void TrialsCsv::write_whole(const std::string& text) {
   while (written < text.size()) {
     const ssize_t n = ::write(fd_, text.data() + written, text.size() - written);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw std::runtime_error(path_ + ": write failed (disk full?): " + std::strerror(errno));
+    if (n <= 0) throw ResourceError(path_ + ": write failed (disk full?): " + std::strerror(errno));
     written += static_cast<std::size_t>(n);
   }
 }

@@ -26,10 +26,10 @@ struct TrialsCsvRow {
 
 class TrialsCsv {
  public:
-  // Creates the file with its header. Throws std::runtime_error naming the file.
+  // Creates the file with its header. Throws ResourceError naming the file.
   TrialsCsv(std::string path, std::string task);
   // Resume: keeps the rows of trials 0 .. keep_trials-1, drops the rest and any torn last
-  // row, and appends after them. Throws std::runtime_error naming the file and line when
+  // row, and appends after them. Throws CheckpointError naming the file and line when
   // the header differs or a kept trial is missing or malformed.
   TrialsCsv(std::string path, std::string task, std::uint64_t keep_trials);
   ~TrialsCsv();

@@ -7,6 +7,8 @@
 #include <exception>
 #include <stdexcept>
 
+#include "purkinje/types/error.hpp"
+#include "config/exit_code.hpp"
 #include "tools/cerebellum_bench.hpp"
 #include "tools/commands.hpp"
 
@@ -18,7 +20,7 @@ namespace {
 // makes is one of the counted ticks.
 int print_instruction_count(double seconds, const std::string& engine, bool json) {
   char exe[PATH_MAX] = {};
-  if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) throw std::runtime_error("cannot find /proc/self/exe");
+  if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) throw ResourceError("cannot find /proc/self/exe");
   char args[128];
   std::snprintf(args, sizeof args, " bench cerebellum --seconds %.17g --engine %s --worst-bursts 0", seconds,
                 engine.c_str());
@@ -45,8 +47,7 @@ int bench_cerebellum(const BenchCerebellumOptions& o) {
     const cerebellar::CerebellumBenchResult r = cerebellar::run_cerebellum_bench(options);
     std::fputs((o.json ? cerebellar::to_json(r) + "\n" : cerebellar::to_text(r)).c_str(), stdout);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "purkinje: bench cerebellum: %s\n", e.what());
-    return 1;
+    return report_error(e, "bench cerebellum: ");
   }
   return 0;
 }

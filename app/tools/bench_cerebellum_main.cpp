@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "purkinje/types/error.hpp"
 #include "tools/cerebellum_bench.hpp"
 
 int main(int argc, char** argv) {
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
   try {
     if (callgrind) {
       char exe[PATH_MAX] = {};
-      if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) throw std::runtime_error("cannot find /proc/self/exe");
+      if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) throw purkinje::ResourceError("cannot find /proc/self/exe");
       // No worst-case bursts: every update() of the run is one of the counted ticks.
       const auto ticks = static_cast<std::size_t>(std::lround(o.seconds / 0.002));
       const InstructionCount n = count_update_instructions(std::string(exe) + passed_on + " --worst=0", ticks);

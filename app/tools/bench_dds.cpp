@@ -3,9 +3,10 @@
 #include <cstdio>
 #include <exception>
 
-#include "config/config_error.hpp"
 #include "config/dds_config_file.hpp"
+#include "config/exit_code.hpp"
 #include "purkinje/hal/dds_round_trip.hpp"
+#include "purkinje/types/error.hpp"
 #include "run/json_writer.hpp"
 #include "tools/commands.hpp"
 
@@ -16,8 +17,7 @@ int bench_dds(const std::string& dds_file, std::size_t samples, bool one_process
   try {
     file = load_dds_file(dds_file);
   } catch (const ConfigError& e) {
-    std::fprintf(stderr, "purkinje: %s\n", e.what());
-    return 2;
+    return report_error(e);
   }
   hal::DdsConfig config = file.dds;
   config.state_topic = "rt/purkinje_bench/joint_states";
@@ -30,8 +30,7 @@ int bench_dds(const std::string& dds_file, std::size_t samples, bool one_process
   try {
     r = hal::measure_round_trip(config, options);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "purkinje: bench dds: %s\n", e.what());
-    return 1;
+    return report_error(e, "bench dds: ");
   }
   const char* mode = one_process ? "one process" : "two processes";
   if (json) {

@@ -11,11 +11,12 @@
 #include <stdexcept>
 #include <vector>
 
-#include "config/config_error.hpp"
 #include "config/config_paths.hpp"
 #include "config/task_config.hpp"
 #include "purkinje/cerebellar/cerebellar_controller.hpp"
 #include "purkinje/loop/control_loop.hpp"
+#include "purkinje/types/error.hpp"
+#include "purkinje/types/error.hpp"
 #include "run/controller_factory.hpp"
 #include "run/json_writer.hpp"
 #include "trial/in_process_arm.hpp"
@@ -183,7 +184,7 @@ int bench_loop(const BenchLoopOptions& options) {
   try {
     loop.set_command_guard({task.max_torque_rate_nm_s, true});
     const Status attached = loop.set_controller(&timed_controller);
-    if (!attached) throw std::runtime_error(attached.message);
+    if (!attached) throw LoopError(attached.message);
     loop.set_reference(&reference);
     loop.set_observer(&observer);
     TrialPerturbations previous;
@@ -196,7 +197,7 @@ int bench_loop(const BenchLoopOptions& options) {
       metrics.begin_trial();
       const std::uint64_t n = std::min<std::uint64_t>(task.samples_per_trial, ticks - loop.ticks_done());
       const Status status = loop.run_ticks(n);
-      if (!status) throw std::runtime_error("trial " + std::to_string(trial) + ": " + status.message);
+      if (!status) throw LoopError("trial " + std::to_string(trial) + ": " + status.message);
       if (n == task.samples_per_trial) results.push_back(metrics.result());
     }
     const double wall_s = 1e-6 * (now_us(CLOCK_MONOTONIC) - wall0);

@@ -16,6 +16,7 @@
 #include "purkinje/cerebellar/cerebellar_controller.hpp"
 #include "purkinje/cerebellar/mossy_fibre_encoder.hpp"
 #include "purkinje/cerebellar/xoshiro.hpp"
+#include "purkinje/types/error.hpp"
 
 #ifndef PURKINJE_TRAJECTORY_DIR
 #define PURKINJE_TRAJECTORY_DIR "config/trajectories"
@@ -28,7 +29,7 @@ constexpr std::size_t kArmJoints = 7;  // Baxter's left arm; the file's column c
 
 std::vector<JointVector> read_samples(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the trajectory file");
+  if (!in) throw ConfigError(path + ": cannot open the trajectory file");
   std::vector<JointVector> out;
   std::string line;
   for (std::size_t n = 1; std::getline(in, line); ++n) {
@@ -42,11 +43,11 @@ std::vector<JointVector> read_samples(const std::string& path) {
       ++j;
     }
     if (j != kArmJoints || !fields.eof())
-      throw std::runtime_error(path + ":" + std::to_string(n) + ": expected " + std::to_string(kArmJoints) +
+      throw ConfigError(path + ":" + std::to_string(n) + ": expected " + std::to_string(kArmJoints) +
                                " numbers (s0 s1 e0 e1 w0 w1 w2)");
     out.push_back(x);
   }
-  if (out.empty()) throw std::runtime_error(path + ": no samples");
+  if (out.empty()) throw ConfigError(path + ": no samples");
   return out;
 }
 
@@ -101,7 +102,7 @@ CerebellumBenchResult run_cerebellum_bench(const CerebellumBenchOptions& o) {
   const auto qdot = read_samples(o.velocity_file.empty()
                                      ? dir + "/horizontalCircle_1000samples_2seconds_r12_velocity.txt"
                                      : o.velocity_file);
-  if (q.size() != qdot.size()) throw std::runtime_error("bench: position and velocity files differ in length");
+  if (q.size() != qdot.size()) throw ConfigError("bench: position and velocity files differ in length");
   const ControllerConfig config = bench_config(q, qdot, o);
 
   CerebellumBenchResult r;
@@ -245,7 +246,7 @@ std::string to_json(const CerebellumBenchResult& r) {
 InstructionCount count_update_instructions(const std::string& command, std::size_t ticks) {
   char out_file[] = "/tmp/purkinje-callgrind-XXXXXX";
   const int fd = mkstemp(out_file);
-  if (fd < 0) throw std::runtime_error("callgrind: cannot create a temporary file in /tmp");
+  if (fd < 0) throw ResourceError("callgrind: cannot create a temporary file in /tmp");
   close(fd);
   const std::string cmd = "valgrind --tool=callgrind --toggle-collect='purkinje::cerebellar::CerebellarController::update*' "
                           "--callgrind-out-file=" + std::string(out_file) + " " + command + " >/dev/null 2>&1";
@@ -262,7 +263,7 @@ InstructionCount count_update_instructions(const std::string& command, std::size
     }
   std::remove(out_file);
   if (status != 0 || !found)
-    throw std::runtime_error("callgrind: `" + cmd + "` failed (exit " + std::to_string(status) +
+    throw ResourceError("callgrind: `" + cmd + "` failed (exit " + std::to_string(status) +
                              "; is valgrind installed? Debian: valgrind)");
   count.per_tick = ticks == 0 ? 0.0 : static_cast<double>(count.instructions) / static_cast<double>(ticks);
   return count;

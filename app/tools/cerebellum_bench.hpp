@@ -54,7 +54,7 @@ struct CerebellumBenchResult {
   std::uint64_t ltd_history_overflows = 0;
 };
 
-// Off-RT; throws std::runtime_error naming the file and line on a bad trajectory.
+// Off-RT; throws ConfigError naming the file and line on a bad trajectory.
 CerebellumBenchResult run_cerebellum_bench(const CerebellumBenchOptions& options);
 std::string to_json(const CerebellumBenchResult& result);
 std::string to_text(const CerebellumBenchResult& result);
@@ -67,7 +67,7 @@ struct InstructionCount {
   double per_tick = 0;
 };
 // Off-RT: runs `command` (a bench that calls update() `ticks` times, no other updates) under
-// valgrind --tool=callgrind; throws std::runtime_error when valgrind fails or is missing.
+// valgrind --tool=callgrind; throws ResourceError when valgrind fails or is missing.
 InstructionCount count_update_instructions(const std::string& command, std::size_t ticks);
 
 }  // namespace purkinje::cerebellar

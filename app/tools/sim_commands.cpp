@@ -5,27 +5,20 @@
 #include <stdexcept>
 
 #include "config/arm_config_file.hpp"
-#include "config/config_error.hpp"
+#include "config/exit_code.hpp"
 #include "purkinje/sim/dynamics_validation.hpp"
 #include "purkinje/sim/sim_bench.hpp"
+#include "purkinje/types/error.hpp"
 #include "run/json_writer.hpp"
 
 namespace purkinje::app {
-namespace {
-
-int fail(int code, const std::string& message) {
-  std::fprintf(stderr, "purkinje: %s\n", message.c_str());
-  return code;
-}
-
-}  // namespace
 
 int bench_sim(const std::string& arm_file, double seconds, int runs, bool json) {
   sim::ArmConfig arm;
   try {
     arm = load_arm_config(arm_file);
   } catch (const ConfigError& e) {
-    return fail(2, e.what());
+    return report_error(e);
   }
   // The realization count is deterministic: any run's will do.
   const auto median_speed = [&](CommandMode mode) {
@@ -40,7 +33,7 @@ int bench_sim(const std::string& arm_file, double seconds, int runs, bool json) 
     torque = median_speed(CommandMode::kTorque);
     position = median_speed(CommandMode::kPosition);
   } catch (const std::exception& e) {
-    return fail(1, arm_file + ": " + e.what());
+    return report_error(e, arm_file + ": ");
   }
   if (json) {
     JsonWriter j;
@@ -71,7 +64,7 @@ int validate_dynamics(const std::vector<std::string>& files, const std::string& 
     const sim::ValidationReport report = sim::validate_dynamics(recordings, urdf_path, spring);
     std::fputs((json ? sim::format_json(report) : sim::format_table(report)).c_str(), stdout);
   } catch (const std::exception& e) {
-    return fail(1, e.what());
+    return report_error(e);
   }
   return 0;
 }

@@ -13,11 +13,12 @@
 #include <vector>
 
 #include "config/arm_config_file.hpp"
-#include "config/config_error.hpp"
 #include "config/dds_config_file.hpp"
 #include "purkinje/hal/dds_robot_endpoint.hpp"
 #include "purkinje/services/rt_setup.hpp"
 #include "purkinje/sim/simbody_arm.hpp"
+#include "purkinje/types/error.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje::app {
 
@@ -193,7 +194,7 @@ int sim_robot(const SimRobotOptions& options) {
       }
       for (std::int64_t s = 0; s < steps; ++s) {
         const Status written = arm->write(command);
-        if (!written) throw std::runtime_error(std::string("simulated arm: ") + written.message);
+        if (!written) throw SimulationError(std::string("simulated arm: ") + written.message);
         ++ticks;
       }
       arm->read(state);

@@ -4,10 +4,10 @@
 
 #include <array>
 #include <memory>
-#include <stdexcept>
 
 #include "config/task_config.hpp"
 #include "purkinje/hal_api/hardware_interface.hpp"
+#include "purkinje/types/error.hpp"
 #include "purkinje/types/joint_types.hpp"
 
 namespace purkinje::app {
@@ -30,14 +30,10 @@ class InProcessArm {
 inline constexpr const char* kInteractionForcesCsvHeader =
     "trial,block_peak_n,block_mean_n,block_s,push_peak_n,push_mean_n,push_s,guide_peak_n,guide_mean_n,guide_s";
 
-// What a build without the simulator throws for `--hal sim`.
-struct NoSimulatorError : std::runtime_error {
-  NoSimulatorError() : std::runtime_error("this build has no simulator (built with PURKINJE_BUILD_SIM=OFF); use --hal dds") {}
-};
-
 bool have_simulator() noexcept;
 
-// Throws NoSimulatorError without the simulator, std::exception on a bad arm.
+// Throws NoSimulatorError without the simulator; UrdfError, SimulationError or ResourceError (the
+// interaction forces file) on a bad arm.
 std::unique_ptr<InProcessArm> make_in_process_arm(const sim::ArmConfig& config);
 
 }  // namespace purkinje::app

@@ -5,7 +5,9 @@ namespace purkinje::app {
 
 bool have_simulator() noexcept { return false; }
 
-std::unique_ptr<InProcessArm> make_in_process_arm(const sim::ArmConfig&) { throw NoSimulatorError(); }
+std::unique_ptr<InProcessArm> make_in_process_arm(const sim::ArmConfig&) { 
+  throw NoSimulatorError("this build has no simulator (built with PURKINJE_BUILD_SIM=OFF); use --hal dds");
+}
 
 ForwardKinematics make_forward_kinematics(const sim::ArmConfig&) { return {}; }
 

@@ -8,6 +8,7 @@
 #include "purkinje/sim/arm_model.hpp"
 #include "purkinje/sim/simbody_arm.hpp"
 #include "purkinje/sim/urdf_chain.hpp"
+#include "purkinje/types/error.hpp"
 #include "trial/forward_kinematics.hpp"
 #include "trial/in_process_arm.hpp"
 
@@ -23,7 +24,7 @@ class SimbodyInProcessArm final : public InProcessArm {
     if (!parent.empty()) std::filesystem::create_directories(parent, ec);  // fopen names the failure
     forces_csv_ = std::fopen(config.interaction_forces_csv.c_str(), "w");
     if (forces_csv_ == nullptr)
-      throw std::runtime_error(config.interaction_forces_csv + ": cannot create: " + std::strerror(errno));
+      throw ResourceError(config.interaction_forces_csv + ": cannot create: " + std::strerror(errno));
     std::fprintf(forces_csv_, "%s\n", kInteractionForcesCsvHeader);
     std::fflush(forces_csv_);
   }

@@ -8,8 +8,8 @@
 #include <sstream>
 #include <utility>
 
-#include "config/config_error.hpp"
 #include "config/task_config.hpp"
+#include "purkinje/types/error.hpp"
 #ifdef PURKINJE_WITH_SIM
 #include "purkinje/sim/urdf_chain.hpp"
 #endif
@@ -145,7 +145,7 @@ void check_velocity_limits(const Trajectory& trajectory, const TaskConfig& task)
   try {
     for (const sim::ChainJoint& j : sim::load_urdf_chain(task.arm.urdf_path, task.arm.base_link, task.arm.joints).joints)
       limits.push_back(j.velocity_rad_s);
-  } catch (const sim::UrdfError& e) {
+  } catch (const UrdfError& e) {
     throw ConfigError(task.arm_file + ": " + e.what());
   }
   check_velocity_limits(trajectory, task.position_path, task.arm.joints, limits);

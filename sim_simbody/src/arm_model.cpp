@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "purkinje/types/error.hpp"
 #include "simbody_chain.hpp"
 
 namespace purkinje::sim {
@@ -25,7 +26,7 @@ struct ArmModel::Impl {
 
   Impl(const Chain& c, const AssistSpring& a) : chain(c), assist(a) {
     if (chain.joints.empty() || chain.joints.size() > kMaxJoints) {
-      throw std::invalid_argument("ArmModel: the chain must have 1.." + std::to_string(kMaxJoints) +
+      throw SimulationError("ArmModel: the chain must have 1.." + std::to_string(kMaxJoints) +
                                   " joints, it has " + std::to_string(chain.joints.size()));
     }
     if (assist.enabled) {
@@ -33,7 +34,7 @@ struct ArmModel::Impl {
         if (chain.joints[i].name == assist.joint) assist_index = static_cast<int>(i);
       }
       if (assist_index < 0) {
-        throw std::invalid_argument("ArmModel: s1_assist.joint '" + assist.joint +
+        throw SimulationError("ArmModel: s1_assist.joint '" + assist.joint +
                                     "' is not in the chain (disable the assist spring or name a chain joint)");
       }
     }

@@ -12,8 +12,8 @@
 
 #include <Simbody.h>
 
-#include "purkinje/types/joint_types.hpp"
 #include "purkinje/sim/arm_config.hpp"
+#include "purkinje/types/joint_types.hpp"
 
 namespace purkinje::sim::detail {
 

@@ -5,12 +5,13 @@
 #include <stdexcept>
 
 #include "purkinje/sim/simbody_arm.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje::sim {
 
 SimSpeed measure_sim_speed(const ArmConfig& config, double simulated_s, CommandMode mode) {
   if (mode != CommandMode::kTorque && mode != CommandMode::kPosition) {
-    throw std::invalid_argument("measure_sim_speed: mode must be torque or position");
+    throw SimulationError("measure_sim_speed: mode must be torque or position");
   }
   SimbodyArm arm(config);
   JointState state;
@@ -31,7 +32,7 @@ SimSpeed measure_sim_speed(const ArmConfig& config, double simulated_s, CommandM
       cmd.position_rad[j] = q0[j] + 0.1 * wave;
       cmd.torque_nm[j] = hold[j] + 2.0 * wave;
     }
-    if (!arm.write(cmd)) throw std::runtime_error("measure_sim_speed: write failed");
+    if (!arm.write(cmd)) throw SimulationError("measure_sim_speed: write failed");
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   SimSpeed speed;

@@ -6,6 +6,7 @@
 
 #include <Simbody.h>
 
+#include "purkinje/types/error.hpp"
 #include "sea_force.hpp"
 #include "simbody_chain.hpp"
 
@@ -101,36 +102,36 @@ struct SimbodyArm::Impl {
 
   void validate_and_fill() {
     if (!(config.control_period_s > 0.0)) {
-      throw std::invalid_argument("ArmConfig.control_period_s must be > 0 s");
+      throw SimulationError("ArmConfig.control_period_s must be > 0 s");
     }
     if (!(config.integrator_accuracy > 0.0 && config.integrator_accuracy < 1.0)) {
-      throw std::invalid_argument("ArmConfig.integrator_accuracy must be in (0, 1)");
+      throw SimulationError("ArmConfig.integrator_accuracy must be in (0, 1)");
     }
     if (!(config.integrator_max_step_s > 0.0)) {
-      throw std::invalid_argument("ArmConfig.integrator_max_step_s must be > 0 s");
+      throw SimulationError("ArmConfig.integrator_max_step_s must be > 0 s");
     }
     if (config.integrator != "rk_merson" && config.integrator != "semi_explicit_euler2") {
-      throw std::invalid_argument("ArmConfig.integrator must be \"rk_merson\" or \"semi_explicit_euler2\", got \"" +
+      throw SimulationError("ArmConfig.integrator must be \"rk_merson\" or \"semi_explicit_euler2\", got \"" +
                                   config.integrator + "\"");
     }
     const double substeps = config.control_period_s * config.position_loop_rate_hz;
     pid_substeps = static_cast<int>(std::lround(substeps));
     if (pid_substeps < 1 || std::abs(substeps - pid_substeps) > 1e-9) {
-      throw std::invalid_argument(
+      throw SimulationError(
           "ArmConfig.position_loop_rate_hz must be a whole multiple of the control rate (got " +
           std::to_string(config.position_loop_rate_hz) + " Hz at a " +
           std::to_string(config.control_period_s) + " s period)");
     }
     if (!config.sea.empty() && config.sea.size() != dof) {
-      throw std::invalid_argument("ArmConfig.sea must be empty or have one entry per joint (" +
+      throw SimulationError("ArmConfig.sea must be empty or have one entry per joint (" +
                                   std::to_string(dof) + ")");
     }
     if (!config.position_gains.empty() && config.position_gains.size() != dof) {
-      throw std::invalid_argument("ArmConfig.position_gains must be empty or have one entry per joint (" +
+      throw SimulationError("ArmConfig.position_gains must be empty or have one entry per joint (" +
                                   std::to_string(dof) + ")");
     }
     if (!config.initial_position_rad.empty() && config.initial_position_rad.size() != dof) {
-      throw std::invalid_argument("ArmConfig.initial_position_rad must be empty or have one entry per joint (" +
+      throw SimulationError("ArmConfig.initial_position_rad must be empty or have one entry per joint (" +
                                   std::to_string(dof) + ")");
     }
     inputs.dof = dof;
@@ -140,7 +141,7 @@ struct SimbodyArm::Impl {
       if (sea.stiffness_nm_per_rad < 0.0 ||
           (sea.stiffness_nm_per_rad > 0.0 && !(sea.rotor_inertia_kgm2 > 0.0)) ||
           sea.damping_nms_per_rad < 0.0) {
-        throw std::invalid_argument("ArmConfig." + field("sea", j) +
+        throw SimulationError("ArmConfig." + field("sea", j) +
                                     ": stiffness >= 0 (0 = rigid), rotor_inertia > 0, damping >= 0");
       }
       inputs.sea[j] = sea;
@@ -184,7 +185,7 @@ struct SimbodyArm::Impl {
     for (std::size_t j = 0; j < dof; ++j) {
       const ChainJoint& joint = chain.joints[j];
       if (!(q[j] >= joint.lower_rad && q[j] <= joint.upper_rad)) {
-        throw std::invalid_argument("SimbodyArm::reset: q[" + std::to_string(j) + "] (" + joint.name +
+        throw SimulationError("SimbodyArm::reset: q[" + std::to_string(j) + "] (" + joint.name +
                                     ") = " + std::to_string(q[j]) + " rad is outside the URDF <limit> [" +
                                     std::to_string(joint.lower_rad) + ", " + std::to_string(joint.upper_rad) + "]");
       }
@@ -338,7 +339,7 @@ void SimbodyArm::begin_trial() {
 
 void SimbodyArm::set_payload(std::optional<Payload> payload) {
   if (payload && !(payload->mass_kg > 0.0 && payload->rod_length_m > 0.0)) {
-    throw std::invalid_argument("Payload: mass_kg and rod_length_m must be > 0");
+    throw SimulationError("Payload: mass_kg and rod_length_m must be > 0");
   }
   impl_->payload = payload;
   impl_->rebuild();
@@ -346,13 +347,13 @@ void SimbodyArm::set_payload(std::optional<Payload> payload) {
 
 void SimbodyArm::set_elastic_band(std::optional<ElasticBand> band) {
   if (band && !(band->stiffness_n_per_m >= 0.0 && band->rest_length_m >= 0.0)) {
-    throw std::invalid_argument("ElasticBand: stiffness_n_per_m and rest_length_m must be >= 0");
+    throw SimulationError("ElasticBand: stiffness_n_per_m and rest_length_m must be >= 0");
   }
   impl_->inputs.band = band;
 }
 
 void SimbodyArm::set_push(std::optional<Push> push) {
-  if (push && !(push->duration_s >= 0.0)) throw std::invalid_argument("Push: duration_s must be >= 0 s");
+  if (push && !(push->duration_s >= 0.0)) throw SimulationError("Push: duration_s must be >= 0 s");
   impl_->inputs.push = push;
 }
 
@@ -361,7 +362,7 @@ void SimbodyArm::set_block(std::optional<Block> block) {
     const auto& n = block->normal;
     if (std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) == 0.0 || block->stiffness_n_per_m < 0.0 ||
         block->damping_ns_per_m < 0.0) {
-      throw std::invalid_argument("Block: normal must be non-zero, stiffness and damping >= 0");
+      throw SimulationError("Block: normal must be non-zero, stiffness and damping >= 0");
     }
   }
   impl_->inputs.block = block;
@@ -369,7 +370,7 @@ void SimbodyArm::set_block(std::optional<Block> block) {
 
 void SimbodyArm::set_guide(std::optional<Guide> guide) {
   if (guide && !(guide->duration_s >= 0.0 && guide->stiffness_n_per_m >= 0.0 && guide->damping_ns_per_m >= 0.0)) {
-    throw std::invalid_argument("Guide: duration_s, stiffness_n_per_m and damping_ns_per_m must be >= 0");
+    throw SimulationError("Guide: duration_s, stiffness_n_per_m and damping_ns_per_m must be >= 0");
   }
   impl_->inputs.guide = guide;
 }

@@ -21,7 +21,7 @@ if(NOT TARGET purkinje::sim_simbody)
   return()
 endif()
 
-add_executable(test_app_config test_yaml_reader.cpp test_task_config.cpp test_trajectory.cpp)
+add_executable(test_app_config test_yaml_reader.cpp test_task_config.cpp test_trajectory.cpp config/test_exit_code.cpp)
 target_link_libraries(test_app_config PRIVATE purkinje::app GTest::gtest_main)
 target_compile_definitions(test_app_config PRIVATE PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_app_config TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)

@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "child_process.hpp"
-#include "config/config_error.hpp"
 #include "config/dds_config_file.hpp"
 #include "program_runner.hpp"
+#include "purkinje/types/error.hpp"
 #include "run/start_approach.hpp"
 #include "temp_dir.hpp"
 #include "tools/sim_robot.hpp"
@@ -316,7 +316,7 @@ TEST(DdsConfigFile, CycloneUriIsResolvedAgainstTheFile) {
   text += "cyclonedds_uri: cyclonedds-loopback.xml\n";
   const std::string path = kSource + "/config/dds/robot.yaml";  // the neighbour of the shipped XML
   const std::string copy = dir.write("robot.yaml", text);
-  EXPECT_THROW(app::load_dds_file(copy), app::ConfigError);  // no such file next to the copy
+  EXPECT_THROW(app::load_dds_file(copy), purkinje::ConfigError);  // no such file next to the copy
   dir.write("cyclonedds-loopback.xml", read_text(kSource + "/config/dds/cyclonedds-loopback.xml"));
   EXPECT_EQ(app::load_dds_file(copy).cyclonedds_uri, "file://" + (dir.path() / "cyclonedds-loopback.xml").string());
   EXPECT_TRUE(app::load_dds_file(path).cyclonedds_uri.empty());
@@ -332,7 +332,7 @@ TEST(DdsConfigFile, PartitionIsReadAndAPatternRefused) {
   try {
     app::load_dds_file(bad);
     FAIL() << "a partition pattern was accepted";
-  } catch (const app::ConfigError& e) {
+  } catch (const purkinje::ConfigError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find(bad), std::string::npos) << what;
     EXPECT_NE(what.find("partition"), std::string::npos) << what;

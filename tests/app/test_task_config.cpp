@@ -6,8 +6,8 @@
 #include <sstream>
 #include <string>
 
-#include "config/config_error.hpp"
 #include "purkinje/sim/arm_config.hpp"
+#include "purkinje/types/error.hpp"
 #include "temp_dir.hpp"
 #include "trial/trial_order.hpp"
 

@@ -6,8 +6,8 @@
 #include <numbers>
 #include <string>
 
-#include "config/config_error.hpp"
 #include "config/task_config.hpp"
+#include "purkinje/types/error.hpp"
 #include "temp_dir.hpp"
 
 namespace purkinje::app {

@@ -7,6 +7,7 @@
 #include "purkinje/cerebellar/climbing_fibre_encoder.hpp"
 #include "purkinje/cerebellar/dcn_decoder.hpp"
 #include "purkinje/cerebellar/mossy_fibre_encoder.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace {
 
@@ -41,7 +42,7 @@ TEST(MossyFibres, OneFibreOfEachSubgroupFires) {
 }
 
 TEST(MossyFibres, RejectsAnEmptyRange) {
-  EXPECT_THROW(MossyFibreEncoder(NetworkShape{1, 10, 1}, {JointFieldRanges{}}), std::invalid_argument);
+  EXPECT_THROW(MossyFibreEncoder(NetworkShape{1, 10, 1}, {JointFieldRanges{}}), purkinje::ParameterError);
 }
 
 TEST(ClimbingFibres, RateFollowsTheTanhProfile) {

@@ -158,7 +158,7 @@ TEST(CerebellarController, BadParametersNameTheField) {
   EXPECT_THROW(CerebellarController().configure(e), ParameterError);
   ControllerConfig f = small_config();
   f.params.set_text("weights_in", "/nonexistent/weights.bin");
-  EXPECT_THROW(CerebellarController().configure(f), std::runtime_error);
+  EXPECT_THROW(CerebellarController().configure(f), purkinje::WeightsFileError);
 }
 
 TEST(CerebellarController, ActualVelocityFieldsWidenTheDesiredRangeByTheMargin) {

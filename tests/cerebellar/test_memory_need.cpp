@@ -1,5 +1,6 @@
 // The memory the paper's network needs, known before it allocates, and the early refusal.
 #include "purkinje/cerebellar/memory_need.hpp"
+#include "purkinje/types/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -30,7 +31,7 @@ TEST(MemoryNeed, ABoardWithLessFailsNamingBothFigures) {
   try {
     check_memory(need, std::size_t{100} << 20);  // a 100 MB board
     FAIL() << "no error for a machine with less memory than the network";
-  } catch (const std::runtime_error& e) {
+  } catch (const purkinje::ResourceError& e) {
     const std::string what = e.what();
     // 60,000 x 600 x 4 B = 144,000,000 B = 137 MiB of weights.
     EXPECT_NE(what.find("(137 MB of PF-PC weights)"), std::string::npos) << what;

@@ -7,6 +7,7 @@
 
 #include "purkinje/cerebellar/cerebellar_network.hpp"
 #include "purkinje/cerebellar/stdp_kernel.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace {
 
@@ -158,7 +159,7 @@ TEST(Network, CountsSpikesPerLayer) {
 TEST(Network, RejectsADelayThatIsNotWholeSubsteps) {
   NetworkParams p;
   p.synaptic_delay_ms = 0.7;
-  EXPECT_THROW(CerebellarNetwork(NetworkShape{1, 1, 1}, p), std::invalid_argument);
+  EXPECT_THROW(CerebellarNetwork(NetworkShape{1, 1, 1}, p), purkinje::ParameterError);
 }
 
 }  // namespace

@@ -94,7 +94,7 @@ TEST(Pipeline, AutoUsesASecondCpuOnlyWhenThereIsOne) {
     try {
       strict.configure(with_pipeline("always"));
       FAIL() << "pipeline: always configured on one CPU";
-    } catch (const std::runtime_error& e) {
+    } catch (const purkinje::ParameterError& e) {
       EXPECT_NE(std::string(e.what()).find("pipeline: always needs 2 CPUs"), std::string::npos) << e.what();
     }
   }

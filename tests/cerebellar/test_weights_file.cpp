@@ -43,7 +43,7 @@ class WeightsFile : public ::testing::Test {
     std::vector<float> w(shape.gc_count() * shape.pc_count(), -1.0f);
     try {
       load_weights(path_, shape, w);
-    } catch (const WeightsFileError& e) {
+    } catch (const purkinje::WeightsFileError& e) {
       return e.what();
     }
     return "";
@@ -137,7 +137,7 @@ TEST_F(WeightsFile, AFailedLoadLeavesTheWeightsUntouched) {
   b[48 + 17] ^= 0x01;
   write(b);
   std::vector<float> w(weights_.size(), -1.0f);
-  EXPECT_THROW(load_weights(path_, shape_, w), WeightsFileError);
+  EXPECT_THROW(load_weights(path_, shape_, w), purkinje::WeightsFileError);
   for (float x : w) EXPECT_EQ(x, -1.0f);
 }
 
@@ -164,7 +164,7 @@ TEST(ControllerState, LoadStateRestoresTheSavedWeightsBitForBit) {
   CerebellarController smaller;
   smaller.configure(other);
   const std::vector<float> before(smaller.network()->weights().begin(), smaller.network()->weights().end());
-  EXPECT_THROW(smaller.load_state(path), WeightsFileError);
+  EXPECT_THROW(smaller.load_state(path), purkinje::WeightsFileError);
   EXPECT_TRUE(std::equal(before.begin(), before.end(), smaller.network()->weights().begin()));
   std::filesystem::remove(path);
 }
@@ -195,7 +195,7 @@ TEST(ControllerState, ARestoredClimbingFibreStateContinuesTheSameStream) {
   EXPECT_TRUE(fresh_differs);
   ClimbingFibreState zero = saved.state();
   zero.rng = {0, 0, 0, 0};
-  EXPECT_THROW(restored.restore(zero), std::invalid_argument);
+  EXPECT_THROW(restored.restore(zero), purkinje::WeightsFileError);
 }
 
 TEST(ControllerState, LoadStateBeforeConfigureSaysItHasNone) {

@@ -11,6 +11,7 @@
 #include "dds_fixture.hpp"
 #include "purkinje/hal/dds_hardware.hpp"
 #include "purkinje/hal/dds_robot_endpoint.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje::test {
 namespace {
@@ -193,7 +194,7 @@ TEST(DdsConfig, BadFieldsAreNamed) {
   const auto message_of = [](const DdsConfig& config) {
     try {
       hal::validate(config);
-    } catch (const std::invalid_argument& e) {
+    } catch (const purkinje::ConfigError& e) {
       return std::string(e.what());
     }
     return std::string();
@@ -218,7 +219,7 @@ TEST(DdsConfig, BadFieldsAreNamed) {
   c = config;
   c.domain_id = 300;
   EXPECT_NE(message_of(c).find("domain_id"), std::string::npos) << message_of(c);
-  EXPECT_THROW(DdsHardware{c}, std::invalid_argument);
+  EXPECT_THROW(DdsHardware{c}, purkinje::ConfigError);
 }
 
 }  // namespace

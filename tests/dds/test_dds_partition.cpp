@@ -8,6 +8,7 @@
 #include "dds_fixture.hpp"
 #include "purkinje/hal/dds_hardware.hpp"
 #include "purkinje/hal/dds_robot_endpoint.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje::test {
 namespace {
@@ -54,7 +55,7 @@ TEST(DdsPartition, WildcardsAreRefusedWithTheField) {
   try {
     hal::validate(config);
     FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
+  } catch (const purkinje::ConfigError& e) {
     EXPECT_EQ(std::string(e.what()),
               "dds config: partition: expected a partition name without wildcards (* ? [ ] \\ would match other "
               "partitions), got 'purkinje*'");

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "dds_fixture.hpp"
-#include "purkinje/loop/control_loop.hpp"
 #include "purkinje/hal/dds_hardware.hpp"
 #include "purkinje/hal/dds_robot_endpoint.hpp"
+#include "purkinje/loop/control_loop.hpp"
 
 namespace purkinje::test {
 namespace {

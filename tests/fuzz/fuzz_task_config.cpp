@@ -9,8 +9,8 @@
 #include <fstream>
 #include <string>
 
-#include "config/config_error.hpp"
 #include "config/task_config.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace fs = std::filesystem;
 
@@ -39,7 +39,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                                                                 static_cast<std::streamsize>(size));
   try {
     purkinje::app::load_task(path);
-  } catch (const purkinje::app::ConfigError&) {
+  } catch (const purkinje::ConfigError&) {
   }
   return 0;
 }

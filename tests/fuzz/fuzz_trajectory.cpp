@@ -10,7 +10,7 @@
 #include <fstream>
 #include <string>
 
-#include "config/config_error.hpp"
+#include "purkinje/types/error.hpp"
 #include "trial/trajectory.hpp"
 
 namespace {

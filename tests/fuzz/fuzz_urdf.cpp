@@ -48,7 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       check_finite(j.velocity_rad_s);
     }
     for (double x : chain.tool_offset_m) check_finite(x);
-  } catch (const UrdfError&) {
+  } catch (const purkinje::UrdfError&) {
   }
   return 0;
 }

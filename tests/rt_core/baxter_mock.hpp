@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "purkinje/plugin_api/controller_interface.hpp"
 #include "purkinje/hal/mock_hardware.hpp"
+#include "purkinje/plugin_api/controller_interface.hpp"
 
 namespace purkinje::test {
 

@@ -5,8 +5,9 @@
 #include <limits>
 #include <stdexcept>
 
-#include "purkinje/loop/command_guard.hpp"
 #include "purkinje/hal/mock_hardware.hpp"
+#include "purkinje/loop/command_guard.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje {
 namespace {
@@ -123,7 +124,7 @@ TEST(CommandGuard, RejectsANegativeRateNamingTheField) {
   try {
     guard.configure({-1.0, true}, hw, kPeriodS);
     FAIL() << "a negative rate was accepted";
-  } catch (const std::invalid_argument& e) {
+  } catch (const purkinje::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("max_torque_rate_nm_s"), std::string::npos) << e.what();
   }
 }

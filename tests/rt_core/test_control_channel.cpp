@@ -15,8 +15,9 @@
 #include <stdexcept>
 #include <thread>
 
-#include "purkinje/services/control_channel.hpp"
 #include "purkinje/hal/mock_hardware.hpp"
+#include "purkinje/services/control_channel.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje {
 namespace {
@@ -156,7 +157,7 @@ TEST_F(ControlChannelTest, ASwitchWhileNoLoopRunsStaysPendingUntilTheNextTick) {
 TEST_F(ControlChannelTest, RefusesALiveSocketOrAnotherFileAndReplacesAStaleOne) {
   {
     ControlChannel first(manager_, socket_);
-    EXPECT_THROW(ControlChannel second(manager_, socket_), std::runtime_error);
+    EXPECT_THROW(ControlChannel second(manager_, socket_), purkinje::ResourceError);
   }
   // A socket left by a run that died: bound, never served.
   const int stale = ::socket(AF_UNIX, SOCK_STREAM, 0);
@@ -171,7 +172,7 @@ TEST_F(ControlChannelTest, RefusesALiveSocketOrAnotherFileAndReplacesAStaleOne) 
   try {
     ControlChannel channel(manager_, socket_);
     FAIL() << "a regular file was replaced";
-  } catch (const std::runtime_error& e) {
+  } catch (const purkinje::ResourceError& e) {
     EXPECT_TRUE(contains(e.what(), socket_ + ": exists and is not a socket")) << e.what();
   }
 }
@@ -180,14 +181,14 @@ TEST(ControlRequest, NamesTheSocketItCannotReach) {
   try {
     control_request("/tmp/purkinje_no_such_dir/control.sock", "status");
     FAIL() << "no error";
-  } catch (const std::runtime_error& e) {
+  } catch (const purkinje::ResourceError& e) {
     EXPECT_TRUE(contains(e.what(), "/tmp/purkinje_no_such_dir/control.sock: cannot connect")) << e.what();
   }
   const std::string too_long = "/tmp/" + std::string(120, 'x') + "/control.sock";
   try {
     control_request(too_long, "status");
     FAIL() << "no error";
-  } catch (const std::runtime_error& e) {
+  } catch (const purkinje::ConfigError& e) {  // the folder given is the user's to shorten
     EXPECT_TRUE(contains(e.what(), "control socket path: expected 1..107 characters")) << e.what();
   }
 }

@@ -5,8 +5,9 @@
 #include <memory>
 #include <stdexcept>
 
-#include "purkinje/loop/control_loop.hpp"
 #include "purkinje/hal/mock_hardware.hpp"
+#include "purkinje/loop/control_loop.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje {
 namespace {
@@ -213,8 +214,8 @@ TEST(ControlLoop, LockstepNeedsABackendThatStepsTime) {
 
 TEST(ControlLoop, RejectsNonPositiveRate) {
   auto hw = make_mock();
-  EXPECT_THROW(ControlLoop(hw, {0.0, ClockMode::kLockstep}), std::invalid_argument);
-  EXPECT_THROW(ControlLoop(hw, {-5.0, ClockMode::kLockstep}), std::invalid_argument);
+  EXPECT_THROW(ControlLoop(hw, {0.0, ClockMode::kLockstep}), purkinje::ConfigError);
+  EXPECT_THROW(ControlLoop(hw, {-5.0, ClockMode::kLockstep}), purkinje::ConfigError);
 }
 
 TEST(ControlLoop, ObserverAndTelemetrySeeEveryTickAndDropsAreCounted) {

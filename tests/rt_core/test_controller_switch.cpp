@@ -7,8 +7,8 @@
 #include <cstring>
 #include <vector>
 
-#include "purkinje/loop/control_loop.hpp"
 #include "purkinje/hal/mock_hardware.hpp"
+#include "purkinje/loop/control_loop.hpp"
 #include "purkinje/services/plugin_loader.hpp"
 #include "switch_test_controllers.hpp"
 

@@ -9,10 +9,10 @@
 #include <thread>
 #include <vector>
 
-#include "purkinje/services/control_channel.hpp"
-#include "purkinje/loop/control_loop.hpp"
-#include "purkinje/services/controller_manager.hpp"
 #include "purkinje/hal/mock_hardware.hpp"
+#include "purkinje/loop/control_loop.hpp"
+#include "purkinje/services/control_channel.hpp"
+#include "purkinje/services/controller_manager.hpp"
 #include "switch_test_controllers.hpp"
 #include "two_joint_mock.hpp"
 

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "purkinje/types/joint_types.hpp"
 #include "purkinje/lockfree/latest_value.hpp"
+#include "purkinje/types/joint_types.hpp"
 
 namespace purkinje {
 namespace {

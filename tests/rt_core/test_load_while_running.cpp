@@ -7,9 +7,9 @@
 #include <string>
 #include <thread>
 
+#include "purkinje/hal/mock_hardware.hpp"
 #include "purkinje/loop/control_loop.hpp"
 #include "purkinje/services/controller_manager.hpp"
-#include "purkinje/hal/mock_hardware.hpp"
 #include "purkinje/services/plugin_loader.hpp"
 #include "switch_test_controllers.hpp"
 

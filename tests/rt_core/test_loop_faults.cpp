@@ -5,8 +5,8 @@
 #include <chrono>
 #include <vector>
 
-#include "purkinje/loop/control_loop.hpp"
 #include "purkinje/hal/mock_hardware.hpp"
+#include "purkinje/loop/control_loop.hpp"
 #include "switch_test_controllers.hpp"
 #include "two_joint_mock.hpp"
 

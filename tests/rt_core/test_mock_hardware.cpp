@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "purkinje/hal/mock_hardware.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje::hal {
 namespace {
@@ -62,10 +63,10 @@ TEST(MockHardware, RefusesModesItDoesNotOffer) {
 }
 
 TEST(MockHardware, RejectsInconsistentConstruction) {
-  EXPECT_THROW(MockHardware(2, {"a"}, JointVector{}), std::invalid_argument);
+  EXPECT_THROW(MockHardware(2, {"a"}, JointVector{}), purkinje::ConfigError);
   EXPECT_THROW(MockHardware(kMaxJoints + 1, std::vector<std::string>(kMaxJoints + 1, "j"), JointVector{}),
-               std::invalid_argument);
-  EXPECT_THROW(MockHardware(1, {"a"}, JointVector{}, true, {CommandMode::kTorque}, 0.0), std::invalid_argument);
+               purkinje::ConfigError);
+  EXPECT_THROW(MockHardware(1, {"a"}, JointVector{}, true, {CommandMode::kTorque}, 0.0), purkinje::ConfigError);
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 // The hold and position controllers, loaded as the app loads them.
 #include <gtest/gtest.h>
 
-#include "purkinje/loop/control_loop.hpp"
 #include "purkinje/hal/mock_hardware.hpp"
+#include "purkinje/loop/control_loop.hpp"
 #include "purkinje/services/plugin_loader.hpp"
 
 namespace purkinje {

@@ -15,8 +15,8 @@
 
 #include "alloc_guard.hpp"
 #include "baxter_mock.hpp"
-#include "purkinje/loop/control_loop.hpp"
 #include "purkinje/hal/mock_hardware.hpp"
+#include "purkinje/loop/control_loop.hpp"
 #include "purkinje/services/plugin_loader.hpp"
 #include "purkinje/services/telemetry_logger.hpp"
 

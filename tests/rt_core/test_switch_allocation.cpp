@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "alloc_guard.hpp"
-#include "purkinje/loop/control_loop.hpp"
 #include "purkinje/hal/mock_hardware.hpp"
+#include "purkinje/loop/control_loop.hpp"
 #include "purkinje/services/plugin_loader.hpp"
 #include "switch_test_controllers.hpp"
 

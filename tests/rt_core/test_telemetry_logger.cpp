@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "purkinje/services/telemetry_logger.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje {
 namespace {
@@ -100,7 +101,7 @@ TEST_F(TelemetryLoggerTest, UnwritablePathIsNamed) {
   try {
     TelemetryLogger logger(*ring_, bad, {"a"});
     FAIL() << "no exception";
-  } catch (const std::runtime_error& e) {
+  } catch (const purkinje::ResourceError& e) {
     EXPECT_EQ(std::string(e.what()).rfind(bad + ": cannot open telemetry CSV", 0), 0u) << e.what();
   }
 }

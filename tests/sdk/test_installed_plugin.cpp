@@ -10,8 +10,8 @@
 #include <thread>
 #include <vector>
 
-#include "purkinje/loop/control_loop.hpp"
 #include "purkinje/hal/mock_hardware.hpp"
+#include "purkinje/loop/control_loop.hpp"
 #include "purkinje/services/plugin_loader.hpp"
 
 namespace purkinje {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "purkinje/types/error.hpp"
 #include "test_urdf.hpp"
 
 namespace purkinje::sim {
@@ -92,7 +93,7 @@ TEST(ArmModel, InverseDynamicsAddsUrdfDampingAndInertia) {
 
 TEST(ArmModel, AssistSpringOnAMissingJointIsAnError) {
   const std::string path = test::write_urdf("model_pendulum2.urdf", test::pendulum_urdf({}));
-  EXPECT_THROW(ArmModel(load_urdf_chain(path, "world", {"hinge"})), std::invalid_argument);
+  EXPECT_THROW(ArmModel(load_urdf_chain(path, "world", {"hinge"})), purkinje::SimulationError);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "alloc_guard.hpp"
 #include "purkinje/sim/simbody_arm.hpp"
+#include "purkinje/types/error.hpp"
 #include "test_urdf.hpp"
 
 namespace purkinje::sim {
@@ -65,7 +66,7 @@ TEST(Lockstep, RejectsANonPositiveStepCap) {
   try {
     SimbodyArm arm(c);
     FAIL() << "a zero step cap was accepted";
-  } catch (const std::invalid_argument& e) {
+  } catch (const purkinje::SimulationError& e) {
     EXPECT_STREQ(e.what(), "ArmConfig.integrator_max_step_s must be > 0 s");
   }
 }

@@ -1,5 +1,6 @@
 // The acceleration estimate against the analytic responses of its two stages.
 #include "purkinje/sim/acceleration_estimate.hpp"
+#include "purkinje/types/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -32,8 +33,8 @@ TEST(ButterworthLowpass, UnitGainAtDc) {
 }
 
 TEST(ButterworthLowpass, RejectsCutoffAtOrAboveNyquist) {
-  EXPECT_THROW(butterworth_lowpass(50.0, kPeriod_s), std::invalid_argument);
-  EXPECT_THROW(butterworth_lowpass(0.0, kPeriod_s), std::invalid_argument);
+  EXPECT_THROW(butterworth_lowpass(50.0, kPeriod_s), purkinje::RecordingError);
+  EXPECT_THROW(butterworth_lowpass(0.0, kPeriod_s), purkinje::RecordingError);
 }
 
 TEST(Filtfilt, KeepsAConstantUnchangedEndsIncluded) {

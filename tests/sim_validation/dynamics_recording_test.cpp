@@ -1,5 +1,6 @@
 // Reading recordings in the real-Baxter dataset's layout, and the errors bad files get.
 #include "purkinje/sim/dynamics_recording.hpp"
+#include "purkinje/types/error.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -64,7 +65,7 @@ std::string write_file(const std::string& name, const std::string& text) {
 std::string error_of(const std::string& path) {
   try {
     read_recording_csv(path, kJoints);
-  } catch (const std::runtime_error& e) {
+  } catch (const purkinje::RecordingError& e) {
     return e.what();
   }
   return "(no error)";

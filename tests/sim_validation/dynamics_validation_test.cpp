@@ -18,6 +18,7 @@
 
 #include "purkinje/sim/arm_model.hpp"
 #include "purkinje/sim/urdf_chain.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje::sim {
 namespace {
@@ -204,7 +205,7 @@ TEST(ValidateDynamics, RejectsRecordingsAtDifferentRates) {
   try {
     validate_dynamics({a, b}, PURKINJE_BAXTER_URDF, AssistSpring{});
     FAIL() << "expected an error";
-  } catch (const std::runtime_error& e) {
+  } catch (const purkinje::RecordingError& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("b.csv: sample period"));
   }
 }

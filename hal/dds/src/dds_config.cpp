@@ -1,4 +1,5 @@
 #include "purkinje/hal/dds_config.hpp"
+#include "purkinje/types/error.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -8,7 +9,7 @@ namespace purkinje::hal {
 namespace {
 
 [[noreturn]] void fail(const std::string& field, const std::string& expected, const std::string& got) {
-  throw std::invalid_argument("dds config: " + field + ": expected " + expected + ", got " + got);
+  throw ConfigError("dds config: " + field + ": expected " + expected + ", got " + got);
 }
 
 }  // namespace

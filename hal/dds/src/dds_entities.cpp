@@ -1,4 +1,5 @@
 #include "dds_entities.hpp"
+#include "purkinje/types/error.hpp"
 
 #include <chrono>
 #include <stdexcept>
@@ -13,7 +14,7 @@ void DdsEntity::reset(dds_entity_t entity) noexcept {
 }
 
 dds_entity_t checked(dds_entity_t result, const char* what) {
-  if (result < 0) throw std::runtime_error(std::string(what) + ": " + dds_strretcode(result));
+  if (result < 0) throw DdsError(std::string(what) + ": " + dds_strretcode(result));
   return result;
 }
 

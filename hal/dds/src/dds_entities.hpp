@@ -24,7 +24,7 @@ class DdsEntity {
   dds_entity_t entity_ = 0;
 };
 
-// Throws std::runtime_error "<what>: <Cyclone's message>" when `result` is negative.
+// Throws DdsError "<what>: <Cyclone's message>" when `result` is negative.
 dds_entity_t checked(dds_entity_t result, const char* what);
 
 // Reader and writer QoS from the config; writers are forced to XCDR1, the only data

@@ -19,6 +19,7 @@
 
 #include "purkinje/hal/dds_hardware.hpp"
 #include "purkinje/hal/dds_robot_endpoint.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje::hal {
 namespace {
@@ -71,7 +72,7 @@ double percentile(const std::vector<double>& sorted, double fraction) {
 
 RoundTripResult run_robot(const DdsConfig& config, const RoundTripOptions& options) {
   DdsRobotEndpoint robot(config);
-  if (!robot.wait_for_peer(10.0)) throw std::runtime_error("dds round trip: no controller side matched within 10 s");
+  if (!robot.wait_for_peer(10.0)) throw DdsError("dds round trip: no controller side matched within 10 s");
   const std::size_t dof = config.joint_names.size();
   std::uint64_t number = 0;
   std::uint64_t seen = 0;
@@ -83,7 +84,7 @@ RoundTripResult run_robot(const DdsConfig& config, const RoundTripOptions& optio
     robot.publish(numbered_state(dof, ++number, options.period_s));
     answered = await_answer(robot, number, Clock::now() + std::chrono::milliseconds(50), seen, answer);
   }
-  if (!answered) throw std::runtime_error("dds round trip: the controller side never answered");
+  if (!answered) throw DdsError("dds round trip: the controller side never answered");
 
   std::vector<double> round_trip_us;
   round_trip_us.reserve(options.samples);
@@ -140,9 +141,9 @@ RoundTripResult in_one_process(const DdsConfig& config, const RoundTripOptions& 
 
 RoundTripResult in_two_processes(const DdsConfig& config, const RoundTripOptions& options) {
   int pipe_fds[2];
-  if (pipe(pipe_fds) != 0) throw std::runtime_error("dds round trip: pipe failed");
+  if (pipe(pipe_fds) != 0) throw ResourceError("dds round trip: pipe failed");
   const pid_t child = fork();
-  if (child < 0) throw std::runtime_error("dds round trip: fork failed");
+  if (child < 0) throw ResourceError("dds round trip: fork failed");
   if (child == 0) {
     // The controller side runs until the parent closes its end of the pipe.
     close(pipe_fds[1]);
@@ -172,7 +173,7 @@ RoundTripResult in_two_processes(const DdsConfig& config, const RoundTripOptions
     finish();
     throw;
   }
-  if (!finish()) throw std::runtime_error("dds round trip: the controller process failed");
+  if (!finish()) throw DdsError("dds round trip: the controller process failed");
   return result;
 }
 
@@ -180,7 +181,7 @@ RoundTripResult in_two_processes(const DdsConfig& config, const RoundTripOptions
 
 RoundTripResult measure_round_trip(const DdsConfig& config, const RoundTripOptions& options) {
   validate(config);
-  if (options.samples == 0) throw std::invalid_argument("dds round trip: samples: expected at least 1, got 0");
+  if (options.samples == 0) throw ConfigError("dds round trip: samples: expected at least 1, got 0");
   return options.separate_process ? in_two_processes(config, options) : in_one_process(config, options);
 }
 

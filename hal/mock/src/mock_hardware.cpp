@@ -1,4 +1,5 @@
 #include "purkinje/hal/mock_hardware.hpp"
+#include "purkinje/types/error.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -14,13 +15,13 @@ MockHardware::MockHardware(std::size_t dof, std::vector<std::string> joint_names
       steps_time_(steps_time),
       period_s_(period_s) {
   if (dof_ == 0 || dof_ > kMaxJoints)
-    throw std::invalid_argument("mock hardware: dof: expected 1.." + std::to_string(kMaxJoints) + ", got " +
+    throw ConfigError("mock hardware: dof: expected 1.." + std::to_string(kMaxJoints) + ", got " +
                                 std::to_string(dof_));
   if (joint_names_.size() != dof_)
-    throw std::invalid_argument("mock hardware: joint_names: expected " + std::to_string(dof_) + " names, got " +
+    throw ConfigError("mock hardware: joint_names: expected " + std::to_string(dof_) + " names, got " +
                                 std::to_string(joint_names_.size()));
   if (!(std::isfinite(period_s_) && period_s_ > 0.0))
-    throw std::invalid_argument("mock hardware: period_s: expected a positive number, got " +
+    throw ConfigError("mock hardware: period_s: expected a positive number, got " +
                                 std::to_string(period_s_));
   for (CommandMode mode : modes) {
     supports_position_ |= mode == CommandMode::kPosition;

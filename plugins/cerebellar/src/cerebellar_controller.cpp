@@ -12,6 +12,7 @@
 #include "dcn_raster.hpp"
 #include "purkinje/cerebellar/memory_need.hpp"
 #include "purkinje/cerebellar/weights_file.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje::cerebellar {
 
@@ -39,7 +40,7 @@ void CerebellarController::configure(const ControllerConfig& config) {
   // Before the network is built: a refusal costs nothing.
   const unsigned cpus = usable_cpus();
   if (s.pipeline == PipelineMode::kAlways && cpus < 2)
-    throw std::runtime_error("cerebellar: pipeline: always needs 2 CPUs, and this process may use " +
+    throw ParameterError("cerebellar: pipeline: always needs 2 CPUs, and this process may use " +
                              std::to_string(cpus) + " (its affinity mask); use pipeline: auto or never");
   dof_ = config.dof;
   effort_limit_nm_ = config.effort_limit_nm;

@@ -1,4 +1,5 @@
 #include "purkinje/cerebellar/climbing_fibre_encoder.hpp"
+#include "purkinje/types/error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,11 +12,11 @@ ClimbingFibreEncoder::ClimbingFibreEncoder(const NetworkShape& shape, const Clim
                                            double step_s, std::uint64_t seed)
     : shape_(shape), params_(params), step_s_(step_s), rng_(seed), burst_left_(shape.pc_count(), 0) {
   if (!(params.rate_min_hz >= 0.0 && params.rate_max_hz >= params.rate_min_hz))
-    throw std::invalid_argument("climbing fibres: expected 0 <= rate_min_hz <= rate_max_hz");
+    throw ParameterError("climbing fibres: expected 0 <= rate_min_hz <= rate_max_hz");
   if (!(params.centre_min > 0.0 && params.centre_max >= params.centre_min))
-    throw std::invalid_argument("climbing fibres: expected 0 < centre_min <= centre_max");
-  if (params.burst_max < 1) throw std::invalid_argument("climbing fibres: burst_max: expected >= 1");
-  if (!(step_s > 0.0)) throw std::invalid_argument("climbing fibres: step: expected > 0");
+    throw ParameterError("climbing fibres: expected 0 < centre_min <= centre_max");
+  if (params.burst_max < 1) throw ParameterError("climbing fibres: burst_max: expected >= 1");
+  if (!(step_s > 0.0)) throw ParameterError("climbing fibres: step: expected > 0");
   const std::size_t s = shape.cells_per_side;
   const double span = params.centre_max - params.centre_min;
   width_ = s > 1 ? span / static_cast<double>(s - 1) : span;
@@ -78,13 +79,13 @@ ClimbingFibreState ClimbingFibreEncoder::state() const {
 
 void ClimbingFibreEncoder::restore(const ClimbingFibreState& state) {
   if (state.burst_left.size() != burst_left_.size())
-    throw std::invalid_argument("climbing fibres: saved state holds " + std::to_string(state.burst_left.size()) +
+    throw WeightsFileError("climbing fibres: saved state holds " + std::to_string(state.burst_left.size()) +
                                 " fibres, the network has " + std::to_string(burst_left_.size()));
   for (std::int32_t b : state.burst_left)
     if (b < 0 || b > params_.burst_max)
-      throw std::invalid_argument("climbing fibres: saved burst length " + std::to_string(b) + " outside [0, " +
+      throw WeightsFileError("climbing fibres: saved burst length " + std::to_string(b) + " outside [0, " +
                                   std::to_string(params_.burst_max) + "]");
-  if (!rng_.set_state(state.rng)) throw std::invalid_argument("climbing fibres: saved random state is all zero");
+  if (!rng_.set_state(state.rng)) throw WeightsFileError("climbing fibres: saved random state is all zero");
   std::copy(state.burst_left.begin(), state.burst_left.end(), burst_left_.begin());
 }
 

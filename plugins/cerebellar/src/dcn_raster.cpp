@@ -1,4 +1,5 @@
 #include "dcn_raster.hpp"
+#include "purkinje/types/error.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -31,7 +32,7 @@ void DcnRaster::record(std::span<const std::uint8_t> dcn_spikes) noexcept {
 
 void DcnRaster::write(const std::string& path) const {
   std::FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) throw std::runtime_error(path + ": cannot create the DCN raster: " + std::strerror(errno));
+  if (f == nullptr) throw ResourceError(path + ": cannot create the DCN raster: " + std::strerror(errno));
   std::fprintf(f, "window,step,dcn\n");
   for (std::size_t w = 0; w < starts_.size(); ++w)
     for (std::size_t k = 0; k < window_steps_; ++k)
@@ -40,7 +41,7 @@ void DcnRaster::write(const std::string& path) const {
           std::fprintf(f, "%zu,%llu,%zu\n", w, static_cast<unsigned long long>(starts_[w] + k), i);
   const bool failed = std::ferror(f) != 0;
   std::fclose(f);
-  if (failed) throw std::runtime_error(path + ": write error on the DCN raster");
+  if (failed) throw ResourceError(path + ": write error on the DCN raster");
 }
 
 }  // namespace purkinje::cerebellar

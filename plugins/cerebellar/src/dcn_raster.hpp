@@ -27,7 +27,7 @@ class DcnRaster {
   // RT: the step's spike count per DCN (length dcn_count); counts the step.
   void record(std::span<const std::uint8_t> dcn_spikes) noexcept;
   // Off-RT. CSV "window,step,dcn" with one row per spike (dcn 0.. in the network's order:
-  // per joint, agonists then antagonists). Throws std::runtime_error naming the file.
+  // per joint, agonists then antagonists). Throws ResourceError naming the file.
   void write(const std::string& path) const;
 
  private:

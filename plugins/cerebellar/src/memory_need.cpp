@@ -1,4 +1,5 @@
 #include "purkinje/cerebellar/memory_need.hpp"
+#include "purkinje/types/error.hpp"
 
 #include <cstdio>
 #include <sstream>
@@ -44,7 +45,7 @@ void check_memory(const MemoryNeed& need, std::size_t available_bytes) {
                 "cerebellar: the network needs about %.0f MB (%.0f MB of PF-PC weights) but this machine has "
                 "%.0f MB available (MemAvailable in /proc/meminfo)",
                 megabytes(need.total_bytes), megabytes(need.weights_bytes), megabytes(available_bytes));
-  throw std::runtime_error(text);
+  throw ResourceError(text);
 }
 
 }  // namespace purkinje::cerebellar

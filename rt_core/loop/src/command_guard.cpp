@@ -1,4 +1,5 @@
 #include "purkinje/loop/command_guard.hpp"
+#include "purkinje/types/error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,7 @@ namespace purkinje {
 
 void CommandGuard::configure(const CommandGuardConfig& config, const HardwareInterface& hardware, double period_s) {
   if (!(std::isfinite(config.max_torque_rate_nm_s) && config.max_torque_rate_nm_s >= 0.0))
-    throw std::invalid_argument("command guard: max_torque_rate_nm_s: expected a number >= 0 (0: no limit), got " +
+    throw ConfigError("command guard: max_torque_rate_nm_s: expected a number >= 0 (0: no limit), got " +
                                 std::to_string(config.max_torque_rate_nm_s));
   config_ = config;
   dof_ = hardware.dof();

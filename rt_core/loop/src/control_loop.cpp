@@ -1,4 +1,5 @@
 #include "purkinje/loop/control_loop.hpp"
+#include "purkinje/types/error.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -29,7 +30,7 @@ void sleep_until_ns(std::int64_t deadline_ns) noexcept {
 
 double checked_period_s(const LoopConfig& config) {
   if (!(std::isfinite(config.rate_hz) && config.rate_hz > 0.0))
-    throw std::invalid_argument("control loop: rate_hz: expected a positive number, got " +
+    throw ConfigError("control loop: rate_hz: expected a positive number, got " +
                                 std::to_string(config.rate_hz));
   return 1.0 / config.rate_hz;
 }

@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "purkinje/json/json_string.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje {
 namespace {
@@ -31,7 +32,7 @@ sockaddr_un socket_address(const std::string& path) {
   sockaddr_un address{};
   address.sun_family = AF_UNIX;
   if (path.empty() || path.size() >= sizeof(address.sun_path))
-    throw std::runtime_error(path + ": control socket path: expected 1.." + std::to_string(sizeof(address.sun_path) - 1) +
+    throw ConfigError(path + ": control socket path: expected 1.." + std::to_string(sizeof(address.sun_path) - 1) +
                              " characters, got " + std::to_string(path.size()) + " (use a shorter --out folder)");
   std::memcpy(address.sun_path, path.c_str(), path.size() + 1);
   return address;
@@ -124,19 +125,19 @@ ControlChannel::ControlChannel(ControllerManager& manager, std::string socket_pa
   const sockaddr_un address = socket_address(socket_path_);
   struct stat st {};
   if (::lstat(socket_path_.c_str(), &st) == 0) {
-    if (!S_ISSOCK(st.st_mode)) throw std::runtime_error(socket_path_ + ": exists and is not a socket; not replacing it");
+    if (!S_ISSOCK(st.st_mode)) throw ResourceError(socket_path_ + ": exists and is not a socket; not replacing it");
     bool live = false;
     try {
       control_request(socket_path_, "status");
       live = true;
     } catch (const std::runtime_error&) {
     }
-    if (live) throw std::runtime_error(socket_path_ + ": another run is serving this control socket");
+    if (live) throw ResourceError(socket_path_ + ": another run is serving this control socket");
     ::unlink(socket_path_.c_str());
   }
 
   listen_fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (listen_fd_ < 0) throw std::runtime_error(socket_path_ + ": cannot make a socket: " + errno_text());
+  if (listen_fd_ < 0) throw ResourceError(socket_path_ + ": cannot make a socket: " + errno_text());
   // Connecting needs write permission on the file, so with the usual umask nobody else can
   // connect even before the chmod; SO_PEERCRED catches the rest.
   if (::bind(listen_fd_, reinterpret_cast<const sockaddr*>(&address), sizeof(address)) != 0 ||
@@ -145,7 +146,7 @@ ControlChannel::ControlChannel(ControllerManager& manager, std::string socket_pa
     const std::string why = errno_text();
     ::close(listen_fd_);
     ::unlink(socket_path_.c_str());
-    throw std::runtime_error(socket_path_ + ": cannot serve the control socket: " + why);
+    throw ResourceError(socket_path_ + ": cannot serve the control socket: " + why);
   }
   thread_ = std::thread([this] { serve(); });
 }
@@ -232,7 +233,7 @@ std::string ControlChannel::handle(const std::string& line) {
 std::string control_request(const std::string& socket_path, const std::string& line) {
   const sockaddr_un address = socket_address(socket_path);
   const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (fd < 0) throw std::runtime_error(socket_path + ": cannot make a socket: " + errno_text());
+  if (fd < 0) throw ResourceError(socket_path + ": cannot make a socket: " + errno_text());
   set_timeouts(fd, kClientTimeoutS);
   std::string reply;
   std::string failure;
@@ -243,7 +244,7 @@ std::string control_request(const std::string& socket_path, const std::string& l
   else if (!read_line(fd, reply))
     failure = "no reply";
   ::close(fd);
-  if (!failure.empty()) throw std::runtime_error(socket_path + ": " + failure);
+  if (!failure.empty()) throw ResourceError(socket_path + ": " + failure);
   return reply;
 }
 

@@ -1,4 +1,5 @@
 #include "purkinje/services/controller_manager.hpp"
+#include "purkinje/types/error.hpp"
 
 #include <chrono>
 #include <stdexcept>
@@ -8,9 +9,9 @@
 namespace purkinje {
 
 void ControllerManager::add_locked(Entry entry) {
-  if (entry.name.empty()) throw std::invalid_argument("controller registry: a controller needs a name");
+  if (entry.name.empty()) throw SwitchError("controller registry: a controller needs a name");
   if (find_locked(entry.name) != nullptr)
-    throw std::invalid_argument("controller registry: '" + entry.name + "' is already loaded");
+    throw SwitchError("controller registry: '" + entry.name + "' is already loaded");
   entries_.push_back(std::move(entry));
 }
 
@@ -39,7 +40,7 @@ std::string ControllerManager::load(const std::string& path) {
     const std::lock_guard lock(mutex_);
     loader = loader_;
   }
-  if (!loader) throw std::runtime_error("load " + path + ": this run takes no plugins while it runs");
+  if (!loader) throw SwitchError("load " + path + ": this run takes no plugins while it runs");
   // Outside the lock: a status request need not wait for dlopen and configure.
   return add(loader(path));
 }
@@ -77,10 +78,10 @@ void ControllerManager::switch_to(const std::string& name) {
       if (!known.empty()) known += ", ";
       known += k.name;
     }
-    throw std::invalid_argument("switch " + name + ": no such controller (loaded: " + known + ")");
+    throw SwitchError("switch " + name + ": no such controller (loaded: " + known + ")");
   }
   const Status status = loop_.request_switch(e->controller);
-  if (!status) throw std::runtime_error(std::string("switch ") + name + ": " + status.message);
+  if (!status) throw SwitchError(std::string("switch ") + name + ": " + status.message);
 }
 
 bool ControllerManager::wait_switch_done(double timeout_s) const {
@@ -95,9 +96,9 @@ bool ControllerManager::wait_switch_done(double timeout_s) const {
 void ControllerManager::set_fallback(const std::string& name) {
   const std::lock_guard lock(mutex_);
   const Entry* e = find_locked(name);
-  if (e == nullptr) throw std::invalid_argument("fallback " + name + ": no such controller");
+  if (e == nullptr) throw SwitchError("fallback " + name + ": no such controller");
   const Status status = loop_.set_fallback(e->controller);
-  if (!status) throw std::runtime_error(std::string("fallback ") + name + ": " + status.message);
+  if (!status) throw SwitchError(std::string("fallback ") + name + ": " + status.message);
 }
 
 void ControllerManager::request_stop() {

@@ -1,4 +1,5 @@
 #include "purkinje/services/telemetry_logger.hpp"
+#include "purkinje/types/error.hpp"
 
 #include <cerrno>
 #include <charconv>
@@ -34,11 +35,11 @@ void append(std::string& line, std::uint64_t x) {
 TelemetryLogger::TelemetryLogger(TelemetryRing& ring, std::string csv_path, std::vector<std::string> joint_names)
     : ring_(ring), csv_path_(std::move(csv_path)), joint_names_(std::move(joint_names)) {
   if (joint_names_.size() > kMaxJoints)
-    throw std::runtime_error(csv_path_ + ": telemetry: " + std::to_string(joint_names_.size()) +
+    throw ConfigError(csv_path_ + ": telemetry: " + std::to_string(joint_names_.size()) +
                              " joint names, at most " + std::to_string(kMaxJoints));
   file_ = std::fopen(csv_path_.c_str(), "w");
   if (file_ == nullptr)
-    throw std::runtime_error(csv_path_ + ": cannot open telemetry CSV for writing: " + std::strerror(errno));
+    throw ResourceError(csv_path_ + ": cannot open telemetry CSV for writing: " + std::strerror(errno));
   std::setvbuf(file_, nullptr, _IOFBF, kFileBufferBytes);
 
   std::string header = "tick,time_s,compute_us";

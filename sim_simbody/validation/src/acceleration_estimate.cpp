@@ -1,4 +1,5 @@
 #include "purkinje/sim/acceleration_estimate.hpp"
+#include "purkinje/types/error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -34,7 +35,7 @@ std::size_t settling_samples(const Biquad& s) {
 
 Biquad butterworth_lowpass(double cutoff_hz, double sample_period_s) {
   if (!(sample_period_s > 0.0) || !(cutoff_hz > 0.0) || !(cutoff_hz * sample_period_s < 0.5))
-    throw std::invalid_argument("butterworth_lowpass: cutoff " + std::to_string(cutoff_hz) +
+    throw RecordingError("butterworth_lowpass: cutoff " + std::to_string(cutoff_hz) +
                                 " Hz must lie between 0 and the Nyquist rate 1/(2*" +
                                 std::to_string(sample_period_s) + " s)");
   const double k = std::tan(std::numbers::pi * cutoff_hz * sample_period_s);

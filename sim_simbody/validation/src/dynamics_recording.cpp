@@ -1,4 +1,5 @@
 #include "purkinje/sim/dynamics_recording.hpp"
+#include "purkinje/types/error.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -12,13 +13,13 @@
 namespace purkinje::sim {
 namespace {
 
-std::runtime_error recording_error(const std::string& path, std::size_t line,
+RecordingError recording_error(const std::string& path, std::size_t line,
                                    const std::string& what) {
   std::ostringstream out;
   out << path;
   if (line > 0) out << ":" << line;
   out << ": " << what;
-  return std::runtime_error(out.str());
+  return RecordingError(out.str());
 }
 
 std::vector<std::string_view> split_fields(std::string_view line, bool comma_separated) {
@@ -134,7 +135,7 @@ DynamicsRecording read_recording_csv(const std::string& path,
                                      const std::vector<std::string>& joint_short_names) {
   const std::size_t dof = joint_short_names.size();
   if (dof == 0 || dof > kMaxJoints)
-    throw std::invalid_argument("read_recording_csv: expected 1 to " +
+    throw RecordingError("read_recording_csv: expected 1 to " +
                                 std::to_string(kMaxJoints) + " joint names, got " +
                                 std::to_string(dof));
   std::ifstream file(path);

@@ -7,6 +7,7 @@
 
 #include "purkinje/sim/arm_model.hpp"
 #include "purkinje/sim/urdf_chain.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje::sim {
 namespace {
@@ -44,14 +45,14 @@ void check_compatible(const std::vector<DynamicsRecording>& recordings) {
   const DynamicsRecording& first = recordings.front();
   for (const DynamicsRecording& rec : recordings) {
     if (rec.joints != first.joints)
-      throw std::runtime_error(rec.path + ": joints differ from those of " + first.path +
+      throw RecordingError(rec.path + ": joints differ from those of " + first.path +
                                " (every recording must name the same joints, same order)");
     if (std::abs(rec.sample_period_s - first.sample_period_s) > 0.01 * first.sample_period_s) {
       std::ostringstream what;
       what << rec.path << ": sample period " << rec.sample_period_s << " s differs from "
            << first.sample_period_s << " s of " << first.path
            << " (expected recordings at one rate)";
-      throw std::runtime_error(what.str());
+      throw RecordingError(what.str());
     }
   }
 }
@@ -85,7 +86,7 @@ ValidationReport validate_dynamics(const std::vector<DynamicsRecording>& recordi
                                    const std::string& urdf_path, const AssistSpring& spring,
                                    const ValidationOptions& options) {
   const AccelerationFilter& filter = options.filter;
-  if (recordings.empty()) throw std::runtime_error("validate_dynamics: no recordings given");
+  if (recordings.empty()) throw RecordingError("validate_dynamics: no recordings given");
   check_compatible(recordings);
 
   ValidationReport report;
@@ -113,7 +114,7 @@ ValidationReport validate_dynamics(const std::vector<DynamicsRecording>& recordi
       std::ostringstream what;
       what << rec.path << ": " << n << " samples leave none after trimming " << filter.edge_trim_s
            << " s (" << trim << " samples) at each end";
-      throw std::runtime_error(what.str());
+      throw RecordingError(what.str());
     }
     estimate_motion(rec, filter, qdot, qddot);
     for (std::size_t k = trim; k < n - trim; ++k) {

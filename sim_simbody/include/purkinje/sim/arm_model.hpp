@@ -13,9 +13,9 @@
 #include <cstddef>
 #include <memory>
 
-#include "purkinje/types/joint_types.hpp"
 #include "purkinje/sim/arm_config.hpp"
 #include "purkinje/sim/urdf_chain.hpp"
+#include "purkinje/types/joint_types.hpp"
 
 namespace purkinje::sim {
 
@@ -23,7 +23,7 @@ inline constexpr double kGravity_m_s2 = 9.81;
 
 class ArmModel {
  public:
-  // Throws std::invalid_argument if the chain has more than kMaxJoints joints, or the
+  // Throws SimulationError if the chain has more than kMaxJoints joints, or the
   // assist spring is enabled and names a joint the chain lacks.
   explicit ArmModel(const Chain& chain, const AssistSpring& assist = {});
   ~ArmModel();

@@ -1,8 +1,8 @@
 // Speed of the simulated arm, for `purkinje bench sim`.
 #pragma once
 
-#include "purkinje/types/joint_types.hpp"
 #include "purkinje/sim/arm_config.hpp"
+#include "purkinje/types/joint_types.hpp"
 
 namespace purkinje::sim {
 

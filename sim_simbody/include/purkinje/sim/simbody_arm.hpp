@@ -46,7 +46,7 @@ struct InteractionForces {
 
 class SimbodyArm final : public HardwareInterface {
  public:
-  // Throws UrdfError (the URDF) or std::invalid_argument (the config) with the field named.
+  // Throws UrdfError (the URDF) or SimulationError (the config) with the field named.
   explicit SimbodyArm(const ArmConfig& config);
   ~SimbodyArm() override;
   SimbodyArm(const SimbodyArm&) = delete;

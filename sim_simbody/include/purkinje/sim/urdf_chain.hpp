@@ -7,17 +7,12 @@
 #pragma once
 
 #include <array>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace purkinje::sim {
+#include "purkinje/types/error.hpp"
 
-// Every message names the file and the element or field at fault.
-class UrdfError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace purkinje::sim {
 
 struct Inertial {
   double mass_kg = 0.0;

@@ -50,7 +50,7 @@ struct DdsConfig {
   double publish_poll_s = 50e-6;
 };
 
-// Off-RT. Throws std::invalid_argument naming the field and the expected form.
+// Off-RT. Throws ConfigError naming the field and the expected form.
 void validate(const DdsConfig& config);
 
 }  // namespace purkinje::hal

@@ -36,7 +36,7 @@ class DdsHardware final : public HardwareInterface {
   static constexpr const char* kNoStateMessage = "dds hardware: no state received yet";
   static constexpr const char* kStaleStateMessage = "dds hardware: stale state";
 
-  // Off-RT. Throws std::invalid_argument on a bad config and std::runtime_error when
+  // Off-RT. Throws ConfigError on a bad config and DdsError when
   // DDS entities cannot be created.
   explicit DdsHardware(DdsConfig config);
   ~DdsHardware() override;

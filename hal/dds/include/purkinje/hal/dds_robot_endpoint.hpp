@@ -20,7 +20,7 @@ struct ReceivedCommand {
 
 class DdsRobotEndpoint {
  public:
-  // Throws std::invalid_argument on a bad config, std::runtime_error on a DDS failure.
+  // Throws ConfigError on a bad config, DdsError on a DDS failure.
   explicit DdsRobotEndpoint(DdsConfig config);
   ~DdsRobotEndpoint();
   DdsRobotEndpoint(const DdsRobotEndpoint&) = delete;

@@ -29,7 +29,7 @@ struct RoundTripResult {
 };
 
 // Off-RT. `config` needs joint_names; its first joint carries the sequence number.
-// Throws std::runtime_error on a DDS or fork failure.
+// Throws DdsError on a DDS failure, ResourceError when it cannot fork.
 RoundTripResult measure_round_trip(const DdsConfig& config, const RoundTripOptions& options);
 
 }  // namespace purkinje::hal

@@ -13,7 +13,7 @@ namespace purkinje::hal {
 
 class MockHardware final : public HardwareInterface {
  public:
-  // Off-RT. Throws std::invalid_argument when dof exceeds kMaxJoints, the names do not
+  // Off-RT. Throws ConfigError when dof exceeds kMaxJoints, the names do not
   // number dof, or period_s is not positive.
   MockHardware(std::size_t dof, std::vector<std::string> joint_names, JointVector effort_limit_nm,
                bool steps_time = true,

@@ -35,7 +35,7 @@ struct GcSpike {
 
 class CerebellarNetwork {
  public:
-  // Off-RT: sizes every buffer; throws std::invalid_argument on inconsistent parameters.
+  // Off-RT: sizes every buffer; throws ParameterError on inconsistent parameters.
   CerebellarNetwork(const NetworkShape& shape, const NetworkParams& params);
 
   // RT: one control step. `mf_spikes` and `cf_spikes` are the fibres firing at the step's

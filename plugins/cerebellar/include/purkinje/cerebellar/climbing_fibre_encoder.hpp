@@ -32,7 +32,7 @@ struct ClimbingFibreState {
 class ClimbingFibreEncoder {
  public:
   ClimbingFibreEncoder() = default;
-  // Off-RT; throws std::invalid_argument on inconsistent parameters.
+  // Off-RT; throws ParameterError on inconsistent parameters.
   ClimbingFibreEncoder(const NetworkShape& shape, const ClimbingFibreParams& params, double step_s,
                        std::uint64_t seed);
 
@@ -48,7 +48,7 @@ class ClimbingFibreEncoder {
 
   void reset(std::uint64_t seed) noexcept;
 
-  // Off-RT. restore throws std::invalid_argument on a state of another size or an all-zero stream.
+  // Off-RT. restore throws WeightsFileError on a state of another size or an all-zero stream.
   ClimbingFibreState state() const;
   void restore(const ClimbingFibreState& state);
 

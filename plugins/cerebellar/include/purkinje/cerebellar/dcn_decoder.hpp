@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "purkinje/cerebellar/network_shape.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje::cerebellar {
 
@@ -19,8 +20,8 @@ class DcnDecoder {
       : shape_(shape), nm_per_spike_(std::move(nm_per_spike)), window_(window_steps),
         history_(shape.joints * window_steps, 0), sum_(shape.joints, 0) {
     if (nm_per_spike_.size() != shape.joints)
-      throw std::invalid_argument("dcn decoder: expected one torque per spike per joint");
-    if (window_steps == 0) throw std::invalid_argument("dcn decoder: window: expected >= 1 step");
+      throw ParameterError("dcn decoder: expected one torque per spike per joint");
+    if (window_steps == 0) throw ParameterError("dcn decoder: window: expected >= 1 step");
   }
 
   // RT: feeds one step's spikes per DCN; writes the torque of each joint.

@@ -16,8 +16,8 @@
 
 #include "purkinje/cerebellar/cerebellar_network.hpp"
 #include "purkinje/cerebellar/granule_classes.hpp"
-#include "purkinje/cerebellar/ltd_history.hpp"
 #include "purkinje/cerebellar/lif_neuron.hpp"
+#include "purkinje/cerebellar/ltd_history.hpp"
 #include "purkinje/cerebellar/network_params.hpp"
 #include "purkinje/cerebellar/network_shape.hpp"
 #include "purkinje/cerebellar/spike_delay_line.hpp"
@@ -33,7 +33,7 @@ struct FastNetworkOptions {
 
 class FastCerebellarNetwork {
  public:
-  // Off-RT: sizes every buffer; throws std::invalid_argument on inconsistent parameters.
+  // Off-RT: sizes every buffer; throws ParameterError on inconsistent parameters.
   FastCerebellarNetwork(const NetworkShape& shape, const NetworkParams& params, const FastNetworkOptions& options = {});
 
   // RT: one control step, as CerebellarNetwork::step. Allocates nothing.

@@ -19,7 +19,7 @@ MemoryNeed network_memory_need(const NetworkShape& shape, std::size_t ltd_histor
 // MemAvailable from the text of /proc/meminfo, in bytes; 0 when the field is absent.
 std::size_t mem_available_bytes(const std::string& meminfo_text);
 
-// Throws std::runtime_error naming both figures when the need exceeds what is available;
+// Throws ResourceError naming both figures when the need exceeds what is available;
 // available 0 means unknown (no /proc): no check.
 void check_memory(const MemoryNeed& need, std::size_t available_bytes);
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "purkinje/cerebellar/network_shape.hpp"
+#include "purkinje/types/error.hpp"
 #include "purkinje/types/joint_types.hpp"
 
 namespace purkinje::cerebellar {
@@ -31,15 +32,15 @@ using JointFieldRanges = std::array<FieldRange, NetworkShape::kVariables>;
 class MossyFibreEncoder {
  public:
   MossyFibreEncoder() = default;
-  // Off-RT; throws std::invalid_argument unless min < max for every range.
+  // Off-RT; throws ParameterError unless min < max for every range.
   MossyFibreEncoder(const NetworkShape& shape, std::vector<JointFieldRanges> ranges)
       : shape_(shape), ranges_(std::move(ranges)) {
     if (ranges_.size() != shape.joints)
-      throw std::invalid_argument("mossy fibres: expected one set of ranges per joint");
+      throw ParameterError("mossy fibres: expected one set of ranges per joint");
     for (std::size_t j = 0; j < ranges_.size(); ++j)
       for (const FieldRange& r : ranges_[j])
         if (!(r.min < r.max))
-          throw std::invalid_argument("mossy fibres: joint " + std::to_string(j) + ": expected min < max, got [" +
+          throw ParameterError("mossy fibres: joint " + std::to_string(j) + ": expected min < max, got [" +
                                       std::to_string(r.min) + ", " + std::to_string(r.max) + "]");
   }
 

@@ -14,7 +14,7 @@ struct NetworkTiming {
   std::int64_t delay_substeps = 2;
 };
 
-// Off-RT: throws std::invalid_argument naming the field and the expected form.
+// Off-RT: throws ParameterError naming the field and the expected form.
 NetworkTiming check_network(const NetworkShape& shape, const NetworkParams& params);
 
 }  // namespace purkinje::cerebellar

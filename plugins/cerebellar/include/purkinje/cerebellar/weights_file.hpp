@@ -7,20 +7,15 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
-#include <stdexcept>
 #include <string>
 
 #include "purkinje/cerebellar/climbing_fibre_encoder.hpp"
 #include "purkinje/cerebellar/network_shape.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje::cerebellar {
 
 inline constexpr std::uint32_t kWeightsFileVersion = 2;
-
-class WeightsFileError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // Off-RT. Writes `path` (through a temporary file renamed into place); throws WeightsFileError.
 void save_weights(const std::string& path, const NetworkShape& shape, std::span<const float> weights,

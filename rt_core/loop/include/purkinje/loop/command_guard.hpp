@@ -28,7 +28,7 @@ enum class CommandFault : std::uint8_t { kNone, kNonFinite, kOverEffort, kBadCom
 
 class CommandGuard {
  public:
-  // Off-RT. Throws std::invalid_argument naming the field on a negative or non-finite rate.
+  // Off-RT. Throws ConfigError naming the field on a negative or non-finite rate.
   void configure(const CommandGuardConfig& config, const HardwareInterface& hardware, double period_s);
 
   // RT. Why the command must not be written; `reason` gets a string literal.

@@ -11,13 +11,13 @@
 #include <atomic>
 #include <cstdint>
 
-#include "purkinje/loop/command_guard.hpp"
-#include "purkinje/plugin_api/controller_interface.hpp"
 #include "purkinje/hal_api/hardware_interface.hpp"
 #include "purkinje/lockfree/latest_value.hpp"
 #include "purkinje/lockfree/spsc_ring.hpp"
+#include "purkinje/loop/command_guard.hpp"
 #include "purkinje/loop/switch_event.hpp"
 #include "purkinje/loop/tick_stats.hpp"
+#include "purkinje/plugin_api/controller_interface.hpp"
 
 namespace purkinje {
 
@@ -80,7 +80,7 @@ inline constexpr std::uint64_t kStatusPeriodTicks = 128;
 
 class ControlLoop {
  public:
-  // Off-RT. Throws std::invalid_argument on a rate that is not positive and finite.
+  // Off-RT. Throws ConfigError on a rate that is not positive and finite.
   ControlLoop(HardwareInterface& hardware, const LoopConfig& config);
 
   // Off-RT, between runs. Null reference holds the present position.
@@ -91,7 +91,7 @@ class ControlLoop {
   // present state and the last command (bumpless). Fails if the HAL lacks its interface.
   Status set_controller(Controller* controller) noexcept;
 
-  // Off-RT, between runs. Throws std::invalid_argument on a bad rate. Default: effort-limit
+  // Off-RT, between runs. Throws ConfigError on a bad rate. Default: effort-limit
   // check on, no rate limit.
   void set_command_guard(const CommandGuardConfig& config);
   const CommandGuard& command_guard() const noexcept { return guard_; }

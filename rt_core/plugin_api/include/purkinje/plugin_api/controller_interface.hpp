@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "purkinje/types/joint_types.hpp"
 #include "purkinje/plugin_api/parameters.hpp"
+#include "purkinje/types/joint_types.hpp"
 
 namespace purkinje {
 

@@ -6,17 +6,13 @@
 
 #include <cstddef>
 #include <map>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
-namespace purkinje {
+#include "purkinje/types/error.hpp"
 
-class ParameterError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace purkinje {
 
 class ParameterSet {
  public:

@@ -25,7 +25,7 @@ inline constexpr const char* kControlSocketName = "control.sock";
 class ControlChannel {
  public:
   // Binds `socket_path` (replacing a stale socket, refusing a live one or any other file)
-  // and starts serving. Throws std::runtime_error naming the path.
+  // and starts serving. Throws ResourceError naming the path.
   // `estop_loop`: the loop an `estop` latches; null refuses the request.
   ControlChannel(ControllerManager& manager, std::string socket_path, ControlLoop* estop_loop = nullptr);
   // Stops serving and removes the socket file.
@@ -53,7 +53,7 @@ class ControlChannel {
 };
 
 // Client: sends `line` to the channel at `socket_path`, returns its JSON reply line.
-// Throws std::runtime_error naming the socket when it cannot connect or gets no reply.
+// Throws ResourceError naming the socket when it cannot connect or gets no reply.
 std::string control_request(const std::string& socket_path, const std::string& line);
 
 }  // namespace purkinje

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "purkinje/loop/control_loop.hpp"
-#include "purkinje/services/plugin_loader.hpp"
 #include "purkinje/loop/switch_event.hpp"
+#include "purkinje/services/plugin_loader.hpp"
 
 namespace purkinje {
 
@@ -38,15 +38,15 @@ class ControllerManager {
 
   explicit ControllerManager(ControlLoop& loop) : loop_(loop) {}
 
-  // Register under `name`; throws std::invalid_argument when it is empty or taken.
+  // Register under `name`; throws SwitchError when it is empty or taken.
   void add(const std::string& name, Controller& controller);       // not owned
   std::string add(LoadedController controller);                     // owned; named after the plugin
   void set_loader(Loader loader);
   // Loads PATH through the loader and registers it; returns its name. Throws what the
-  // loader throws, or std::runtime_error when no loader was set.
+  // loader throws, or SwitchError when no loader was set.
   std::string load(const std::string& path);
 
-  // Throws std::invalid_argument naming an unknown controller, std::runtime_error with the
+  // Throws SwitchError naming an unknown controller, or with the
   // loop's reason when it refuses. The switch happens at the loop's next tick.
   void switch_to(const std::string& name);
   // Waits up to `timeout_s` for the loop to act on the last request; false if it has not.

@@ -4,19 +4,13 @@
 #pragma once
 
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "purkinje/plugin_api/controller_interface.hpp"
+#include "purkinje/types/error.hpp"
 
 namespace purkinje {
-
-// One line, naming the file.
-class PluginError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct PluginInfo {
   std::string name;

@@ -16,7 +16,7 @@ namespace purkinje {
 
 class TelemetryLogger {
  public:
-  // Off-RT. Opens (truncates) the file and writes the header; throws std::runtime_error
+  // Off-RT. Opens (truncates) the file and writes the header; throws ResourceError
   // naming the file when it cannot.
   TelemetryLogger(TelemetryRing& ring, std::string csv_path, std::vector<std::string> joint_names);
   TelemetryLogger(const TelemetryLogger&) = delete;

@@ -14,7 +14,7 @@ struct Biquad {
 
 // Bilinear transform with the cutoff pre-warped, so run forward and backward the amplitude
 // gain is exactly 1 / (1 + (tan(pi f T) / tan(pi fc T))^4): 1/2 at the cutoff, 1 at DC.
-// Throws std::invalid_argument unless 0 < cutoff_hz < 1 / (2 sample_period_s).
+// Throws RecordingError unless 0 < cutoff_hz < 1 / (2 sample_period_s).
 Biquad butterworth_lowpass(double cutoff_hz, double sample_period_s);
 
 // Forward then backward over x, padded at both ends by odd reflection (as long as the

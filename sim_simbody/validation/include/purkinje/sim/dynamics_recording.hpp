@@ -23,7 +23,7 @@ struct DynamicsRecording {
 // the dataset has none, so without one it is estimated from the positions and velocities
 // (least squares of q[k+1] - q[k-1] = 2 dt qdot[k]) and snapped to the nearest common
 // logging rate (..., 50, 60, 100, 125, 200, 250, ... Hz) within 5%.
-// Throws std::runtime_error naming the file, line and column of a problem.
+// Throws RecordingError naming the file, line and column of a problem.
 DynamicsRecording read_recording_csv(const std::string& path,
                                      const std::vector<std::string>& joint_short_names);
 

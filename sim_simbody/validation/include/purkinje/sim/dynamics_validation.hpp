@@ -44,7 +44,7 @@ struct ValidationOptions {
 std::vector<std::string> baxter_left_arm_joints();
 inline constexpr const char* kBaxterLeftArmBaseLink = "left_arm_mount";
 
-// Throws std::runtime_error for an empty list, recordings whose joints or sample periods
+// Throws RecordingError for an empty list, recordings whose joints or sample periods
 // differ, or recordings too short to keep samples after the edge trim; UrdfError for the URDF.
 ValidationReport validate_dynamics(const std::vector<DynamicsRecording>& recordings,
                                    const std::string& urdf_path, const AssistSpring& spring,
