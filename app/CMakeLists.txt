@@ -45,6 +45,13 @@ endif()
 
 # run/: `purkinje run`, its checkpoints and its outputs.
 add_library(purkinje_app_run STATIC
+  run/run_options.cpp
+  run/run_input.cpp
+  run/run_hardware.cpp
+  run/run_session.cpp
+  run/run_trials.cpp
+  run/run_wrap_up.cpp
+  run/interrupt.cpp
   run/run_task.cpp
   run/run_cli.cpp
   run/controller_factory.cpp

@@ -12,7 +12,7 @@
 #include "experiment/report.hpp"
 #include "experiment/runner.hpp"
 #include "purkinje/types/error.hpp"
-#include "run/run_options.hpp"
+#include "run/run_task.hpp"
 
 namespace purkinje::app {
 

@@ -22,7 +22,7 @@ std::string telemetry_text(const RunOptions& o) {
     }
     return list;
   }
-  return o.telemetry == TelemetryMode::kAll ? "all" : o.telemetry == TelemetryMode::kNone ? "none" : "first-last";
+  return to_string(o.telemetry);
 }
 
 }  // namespace

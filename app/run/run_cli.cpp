@@ -8,7 +8,7 @@
 
 #include "config/config_paths.hpp"
 #include "config/exit_code.hpp"
-#include "run/run_options.hpp"
+#include "run/run_task.hpp"
 
 namespace purkinje::app {
 

@@ -1,8 +1,5 @@
-// `purkinje run TASK.yaml`: composes the arm, the controller plugin and the loop, runs the
-// task's trials and writes trials.csv, summary.json, telemetry.csv, the learned state and
-// the plots into the output folder. The arm is simulated in-process or reached over DDS.
-// Every checkpoint.every_trials trials the learned state goes to checkpoint/ (checkpoint.hpp),
-// so `--resume DIR` continues a killed run from there.
+// What `purkinje run` is asked to do: the task, the controller, the trials, the outputs, the
+// arm (in-process or over DDS), `--resume`, and the hooks a command built on it (soak) adds.
 #pragma once
 
 #include <algorithm>
@@ -71,11 +68,7 @@ inline bool logs_telemetry(const RunOptions& o, std::uint64_t trial, std::uint64
   return o.telemetry == TelemetryMode::kAll || trial == 0 || trial + 1 == trials;
 }
 
-// Local time as 20261212-190300, for default output folder names.
-std::string timestamp();
-
-// Exit code: 0 done, 1 runtime failure, 2 configuration error, 130 interrupted (Ctrl-C).
-// Errors go to stderr as one line.
-int run_task(const RunOptions& options);
+// As the run record and summary.json spell it: first-last, all or none.
+const char* to_string(TelemetryMode mode);
 
 }  // namespace purkinje::app

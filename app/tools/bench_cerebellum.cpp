@@ -7,8 +7,8 @@
 #include <exception>
 #include <stdexcept>
 
-#include "purkinje/types/error.hpp"
 #include "config/exit_code.hpp"
+#include "purkinje/types/error.hpp"
 #include "tools/cerebellum_bench.hpp"
 #include "tools/commands.hpp"
 

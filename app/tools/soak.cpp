@@ -15,8 +15,8 @@
 #include "config/task_config.hpp"
 #include "run/checkpoint.hpp"
 #include "run/json_writer.hpp"
-#include "run/run_options.hpp"
 #include "run/run_summary.hpp"
+#include "run/run_task.hpp"
 
 namespace purkinje::app {
 
