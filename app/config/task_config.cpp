@@ -160,17 +160,9 @@ const ScheduledSwitch* TaskConfig::switch_at(std::uint64_t trial) const {
   return nullptr;
 }
 
-TaskConfig load_task(const std::string& path) {
-  TaskConfig task;
-  task.file = path;
-  YamlMap root(load_yaml_file(path), path);
-  task.name = root.text("name", std::filesystem::path(path).stem().string());
+namespace {
 
-  task.arm_file = resolve_relative_to(path, root.text("arm"));
-  if (!is_existing_file(task.arm_file))
-    throw ConfigError(root.origin("arm") + ": arm: expected an existing arm configuration file, got '" +
-                      task.arm_file + "'");
-
+void read_trajectory(YamlMap& root, const std::string& path, TaskConfig& task) {
   YamlMap traj = root.map("trajectory");
   task.position_path = resolve_relative_to(path, traj.text("position"));
   if (traj.has("velocity")) task.velocity_path = resolve_relative_to(path, traj.text("velocity"));
@@ -178,7 +170,9 @@ TaskConfig load_task(const std::string& path) {
   task.sample_period_s = traj.number("sample_period_s", 1e-4, 0.1);
   task.samples_per_trial = static_cast<std::size_t>(traj.integer("samples_per_trial", 2, 1'000'000));
   traj.reject_unknown_keys();
+}
 
+void read_trials(YamlMap& root, TaskConfig& task) {
   YamlMap trials = root.map("trials");
   task.trials = static_cast<std::uint64_t>(trials.integer("count", 1, kMaxTrials));
   task.order = trials.choice("order", {"sequential", "random_segment"}, "sequential") == "sequential"
@@ -186,43 +180,33 @@ TaskConfig load_task(const std::string& path) {
                    : TrialOrder::kRandomSegment;
   task.segments = static_cast<std::size_t>(trials.integer("segments", 1, 1, 10'000));
   trials.reject_unknown_keys();
+}
 
-  task.seed = static_cast<std::uint64_t>(root.integer("seed", 1234, 0, std::int64_t{1} << 53));
-  if (std::optional<YamlMap> metrics = root.optional_map("metrics")) {
-    task.aligned_delay_s = metrics->number("aligned_delay_s", task.aligned_delay_s, 0.0, 1.0);
-    metrics->reject_unknown_keys();
-  }
-
+void read_perturbations(YamlMap& root, const std::string& path, TaskConfig& task) {
   const YAML::Node perturbations = root.optional_node("perturbations");
-  if (perturbations.IsDefined() && !perturbations.IsNull()) {
-    if (!perturbations.IsSequence())
-      root.fail(perturbations, "perturbations", "a list of {type, trials: [first, last], ...}");
-    for (std::size_t i = 0; i < perturbations.size(); ++i)
-      task.perturbations.push_back(read_perturbation(perturbations[i], path, i));
-  }
+  if (!perturbations.IsDefined() || perturbations.IsNull()) return;
+  if (!perturbations.IsSequence())
+    root.fail(perturbations, "perturbations", "a list of {type, trials: [first, last], ...}");
+  for (std::size_t i = 0; i < perturbations.size(); ++i)
+    task.perturbations.push_back(read_perturbation(perturbations[i], path, i));
+}
 
-  // Where the simulated arm writes each trial's block / push / guide forces (absent: nowhere).
-  std::string interaction_forces_csv;
-  if (root.has("interaction_forces_csv")) interaction_forces_csv = resolve_relative_to(path, root.text("interaction_forces_csv"));
-  else root.optional_node("interaction_forces_csv");
-  task.controller = root.text("controller");
-  // `none` says so explicitly: a faulting controller then stops the run.
-  task.fallback_origin = root.origin("fallback");
-  task.fallback_given = root.has("fallback");
-  task.fallback = root.text("fallback", task.fallback);
-  if (task.fallback == "none") task.fallback.clear();
+void read_switches(YamlMap& root, const std::string& path, TaskConfig& task) {
   const YAML::Node switches = root.optional_node("switches");
-  if (switches.IsDefined() && !switches.IsNull()) {
-    const std::string expected = "a list of {trial: N, controller: NAME} with ascending trials";
-    if (!switches.IsSequence()) root.fail(switches, "switches", expected);
-    for (std::size_t i = 0; i < switches.size(); ++i) {
-      task.switches.push_back(read_switch(switches[i], path, i));
-      if (i > 0 && task.switches[i].trial <= task.switches[i - 1].trial)
-        throw ConfigError(task.switches[i].origin + ": switches[" + std::to_string(i) + "].trial: expected " +
-                          expected + " (trial " + std::to_string(task.switches[i].trial) + " follows trial " +
-                          std::to_string(task.switches[i - 1].trial) + ")");
-    }
+  if (!switches.IsDefined() || switches.IsNull()) return;
+  const std::string expected = "a list of {trial: N, controller: NAME} with ascending trials";
+  if (!switches.IsSequence()) root.fail(switches, "switches", expected);
+  for (std::size_t i = 0; i < switches.size(); ++i) {
+    task.switches.push_back(read_switch(switches[i], path, i));
+    if (i > 0 && task.switches[i].trial <= task.switches[i - 1].trial)
+      throw ConfigError(task.switches[i].origin + ": switches[" + std::to_string(i) + "].trial: expected " +
+                        expected + " (trial " + std::to_string(task.switches[i].trial) + " follows trial " +
+                        std::to_string(task.switches[i - 1].trial) + ")");
   }
+}
+
+// `loop:` (the command guard, the overrun fault) and `checkpoint:`.
+void read_loop_and_checkpoint(YamlMap& root, TaskConfig& task) {
   // Why 1000 N m/s by default: libfranka's bound, 2 N m per 2 ms tick, is 4 % of Baxter's
   // 50 N m shoulder limit, so a switch cannot jolt the arm, while the cerebellum's torque (a
   // 15-step mean of DCN spike counts) moves far less per tick when it tracks (see config/README.md).
@@ -238,15 +222,54 @@ TaskConfig load_task(const std::string& path) {
         "every_trials", static_cast<std::int64_t>(task.checkpoint_every_trials), 0, static_cast<std::int64_t>(kMaxTrials)));
     checkpoint->reject_unknown_keys();
   }
+}
+
+void read_controllers(YamlMap& root, TaskConfig& task) {
+  task.controller = root.text("controller");
+  // `none` says so explicitly: a faulting controller then stops the run.
+  task.fallback_origin = root.origin("fallback");
+  task.fallback_given = root.has("fallback");
+  task.fallback = root.text("fallback", task.fallback);
+  if (task.fallback == "none") task.fallback.clear();
+}
+
+void read_controller_parameters(YamlMap& root, const std::string& path, TaskConfig& task) {
   const YAML::Node controllers = root.optional_node("controllers");
-  if (controllers.IsDefined() && !controllers.IsNull()) {
-    if (!controllers.IsMap()) root.fail(controllers, "controllers", "a mapping of controller name: {parameters}");
-    for (const auto& kv : controllers) {
-      const std::string name = kv.first.Scalar();
-      task.controllers.emplace(name,
-                               read_parameters(kv.second, path, "controllers." + name, task.controller_values[name]));
-    }
+  if (!controllers.IsDefined() || controllers.IsNull()) return;
+  if (!controllers.IsMap()) root.fail(controllers, "controllers", "a mapping of controller name: {parameters}");
+  for (const auto& kv : controllers) {
+    const std::string name = kv.first.Scalar();
+    task.controllers.emplace(name, read_parameters(kv.second, path, "controllers." + name, task.controller_values[name]));
   }
+}
+
+}  // namespace
+
+TaskConfig load_task(const std::string& path) {
+  TaskConfig task;
+  task.file = path;
+  YamlMap root(load_yaml_file(path), path);
+  task.name = root.text("name", std::filesystem::path(path).stem().string());
+  task.arm_file = resolve_relative_to(path, root.text("arm"));
+  if (!is_existing_file(task.arm_file))
+    throw ConfigError(root.origin("arm") + ": arm: expected an existing arm configuration file, got '" +
+                      task.arm_file + "'");
+  read_trajectory(root, path, task);
+  read_trials(root, task);
+  task.seed = static_cast<std::uint64_t>(root.integer("seed", 1234, 0, std::int64_t{1} << 53));
+  if (std::optional<YamlMap> metrics = root.optional_map("metrics")) {
+    task.aligned_delay_s = metrics->number("aligned_delay_s", task.aligned_delay_s, 0.0, 1.0);
+    metrics->reject_unknown_keys();
+  }
+  read_perturbations(root, path, task);
+  // Where the simulated arm writes each trial's block / push / guide forces (absent: nowhere).
+  std::string interaction_forces_csv;
+  if (root.has("interaction_forces_csv")) interaction_forces_csv = resolve_relative_to(path, root.text("interaction_forces_csv"));
+  else root.optional_node("interaction_forces_csv");
+  read_controllers(root, task);
+  read_switches(root, path, task);
+  read_loop_and_checkpoint(root, task);
+  read_controller_parameters(root, path, task);
   root.reject_unknown_keys();
 
   task.arm = load_arm_config(task.arm_file);

@@ -148,18 +148,22 @@ const Stage* Plan::find(const std::string& name) const {
   return nullptr;
 }
 
-Plan make_plan(const std::string& config_dir, const std::string& out_dir, bool quick) {
-  Plan plan;
-  plan.quick = quick;
-  const fs::path tasks = fs::path(config_dir) / "tasks";
-  const auto dir_of = [&](const std::string& stage) { return fs::absolute(fs::path(out_dir) / stage).string(); };
-  // --quick: a reduced network (4 MF per variable = 256 granule cells, 10 cells per side per joint).
-  const Params network = quick ? Params{{"mf_per_variable", "4"}, {"cells_per_side", "10"}} : Params{};
-  const std::uint64_t density_trials = quick ? 2 : 20;  // the last trials drawn in the path plots
+namespace {
 
-  const auto add = [&](const TaskConfig& t, const std::string& name, const std::string& controller,
-                       std::uint64_t trials, StageFiles files, Params extra, const std::string& depends_on,
-                       bool telemetry, const std::string& task_label) {
+// Adds the stages of a plan, each with its generated task file.
+class PlanBuilder {
+ public:
+  PlanBuilder(Plan& plan, std::string out_dir, bool quick)
+      : plan_(plan),
+        out_dir_(std::move(out_dir)),
+        // --quick: a reduced network (4 MF per variable = 256 granule cells, 10 cells per side per joint).
+        network_(quick ? Params{{"mf_per_variable", "4"}, {"cells_per_side", "10"}} : Params{}),
+        density_trials_(quick ? 2 : 20) {}  // the last trials drawn in the path plots
+
+  std::string dir_of(const std::string& stage) const { return fs::absolute(fs::path(out_dir_) / stage).string(); }
+
+  void add(const TaskConfig& t, const std::string& name, const std::string& controller, std::uint64_t trials,
+           StageFiles files, Params extra, const std::string& depends_on, bool telemetry, const std::string& task_label) {
     Stage s;
     s.name = name;
     s.task = task_label;
@@ -168,31 +172,162 @@ Plan make_plan(const std::string& config_dir, const std::string& out_dir, bool q
     s.depends_on = depends_on;
     if (files.arm_file.empty()) files.arm_file = t.arm_file;
     if (files.aligned_delay_s == 0.0) files.aligned_delay_s = t.aligned_delay_s;
-    Params params;
     if (controller == "cerebellar") {
-      extra.insert(extra.begin(), network.begin(), network.end());
+      extra.insert(extra.begin(), network_.begin(), network_.end());
       if (!depends_on.empty())
         extra.emplace_back("weights_in", "'" + (fs::path(dir_of(depends_on)) / "controller_state.bin").string() + "'");
     }
-    if (telemetry) {
-      s.telemetry_trials = s.figure_trials = stage_trials(task_label, trials);
-      s.density_from = trials > density_trials ? trials - density_trials : 0;
-      for (std::uint64_t k = s.density_from; k < trials; ++k)
-        s.telemetry_trials.push_back(k);
-      s.telemetry_trials = sorted_unique(s.telemetry_trials);
-      if (controller == "cerebellar") {
-        const std::vector<std::uint64_t> at = stage_trials(task_label, trials);
-        std::string steps = "[";
-        for (std::size_t i = 0; i < at.size(); ++i) steps += (i ? ", " : "") + std::to_string(at[i] * t.samples_per_trial);
-        extra.emplace_back("dcn_raster_steps", steps + "]");
-        extra.emplace_back("dcn_raster_window_steps", std::to_string(t.samples_per_trial));
-      }
-    }
-    params = merged_params(t, controller, extra);
+    if (telemetry) add_figure_trials(s, t, extra);
+    const Params params = merged_params(t, controller, extra);
     s.task_yaml = task_yaml(t, dir_of(name), controller, trials, files, params);
-    plan.stages.push_back(std::move(s));
-  };
+    plan_.stages.push_back(std::move(s));
+  }
 
+  // The same three controllers on one task.
+  void add_all(const TaskConfig& t, const std::string& stem, std::uint64_t trials, const StageFiles& files,
+               const std::string& cerebellar_depends_on, bool telemetry, const std::string& task_label) {
+    for (const char* c : {"cerebellar", "factory", "position"})
+      add(t, stem + "-" + c, c, trials, files, {}, std::string(c) == "cerebellar" ? cerebellar_depends_on : "",
+          telemetry, task_label);
+  }
+
+ private:
+  // The figures' trials (initial, intermediate, final), the last ones for the path density, in
+  // the telemetry; and the DCN raster of the figures' trials for the cerebellum.
+  void add_figure_trials(Stage& s, const TaskConfig& t, Params& extra) const {
+    s.telemetry_trials = s.figure_trials = stage_trials(s.task, s.trials);
+    s.density_from = s.trials > density_trials_ ? s.trials - density_trials_ : 0;
+    for (std::uint64_t k = s.density_from; k < s.trials; ++k) s.telemetry_trials.push_back(k);
+    s.telemetry_trials = sorted_unique(s.telemetry_trials);
+    if (s.controller != "cerebellar") return;
+    const std::vector<std::uint64_t> at = stage_trials(s.task, s.trials);
+    std::string steps = "[";
+    for (std::size_t i = 0; i < at.size(); ++i) steps += (i ? ", " : "") + std::to_string(at[i] * t.samples_per_trial);
+    extra.emplace_back("dcn_raster_steps", steps + "]");
+    extra.emplace_back("dcn_raster_window_steps", std::to_string(t.samples_per_trial));
+  }
+
+  Plan& plan_;
+  std::string out_dir_;
+  Params network_;
+  std::uint64_t density_trials_;
+};
+
+// The circle's desired end-effector path: its centre c, the point at a trial time, the
+// horizontal unit vector from c to it. Where the unstructured perturbations sit comes from it.
+class CirclePath {
+ public:
+  explicit CirclePath(const TaskConfig& circle)
+      : circle_(circle),
+        trajectory_(make_trajectory(circle.position_path, circle.velocity_path, circle.sample_period_s,
+                                    circle.samples_per_trial, circle.segments)),
+        fk_(make_forward_kinematics(circle.arm)) {
+    for (std::size_t k = 0; k < circle.samples_per_trial; ++k) {
+      const auto p = fk_(trajectory_.sample(0, k).position_rad);
+      for (int i = 0; i < 3; ++i) centre_[i] += p[i] / static_cast<double>(circle.samples_per_trial);
+    }
+  }
+  const std::array<double, 3>& centre() const { return centre_; }
+  std::array<double, 3> at(double t_s) const {
+    const auto k = std::min(circle_.samples_per_trial - 1,
+                            static_cast<std::size_t>(std::lround(t_s / circle_.sample_period_s)));
+    return fk_(trajectory_.sample(0, k).position_rad);
+  }
+  std::array<double, 3> outward(double t_s, double length = 1.0) const {
+    const auto p = at(t_s);
+    const double dx = p[0] - centre_[0], dy = p[1] - centre_[1], r = std::hypot(dx, dy);
+    std::array<double, 3> u{dx / r, dy / r, 0.0};
+    for (double& x : u) x *= length;
+    return u;
+  }
+
+ private:
+  const TaskConfig& circle_;
+  Trajectory trajectory_;
+  ForwardKinematics fk_;
+  std::array<double, 3> centre_{0.0, 0.0, 0.0};
+};
+
+struct SequenceStep {
+  const char* name;
+  std::uint64_t trials;
+  std::string yaml;
+};
+
+// Fig. 7's sequence. The band is tied 0.3 m below the circle's centre (a table); the push is one
+// finger's 5 N, outward, for 0.3 s; the guide's hand leads the end effector along the chord from
+// its desired point at 0.5 s to the one at 1.5 s; the person stands 25 mm inside the circle at 1 s.
+std::vector<SequenceStep> unstructured_steps(const CirclePath& path) {
+  const std::array<double, 3>& c = path.centre();
+  const std::array<double, 3> band_anchor{c[0], c[1], c[2] - 0.3};
+  const auto p1 = path.at(1.0);
+  const auto u1 = path.outward(1.0);
+  const std::array<double, 3> wall{p1[0] - 0.025 * u1[0], p1[1] - 0.025 * u1[1], p1[2]};
+  return {
+      {"learnt circle", 20, ""},
+      {"payload 0.5 kg attached", 60, "type: payload, mass_kg: 0.5, rod_length_m: 0.3"},
+      {"payload detached", 40, ""},
+      {"elastic band attached", 60, "type: elastic_band, anchor_m: " + vec(band_anchor) + ", stiffness_n_per_m: 50, rest_length_m: 0.1"},
+      {"elastic band detached", 40, ""},
+      {"one-finger push", 10, "type: push, force_n: " + vec(path.outward(0.5, 5.0)) + ", start_s: 0.5, duration_s: 0.3"},
+      {"free", 10, ""},
+      {"person guiding", 10, "type: guide, from_m: " + vec(path.at(0.5)) + ", to_m: " + vec(path.at(1.5)) +
+                                 ", start_s: 0.5, duration_s: 1.0, stiffness_n_per_m: 200, damping_ns_per_m: 10"},
+      {"free", 10, ""},
+      {"person in the path (block)", 10, "type: block, point_m: " + vec(wall) + ", normal: " + vec(path.outward(1.0, -1.0)) +
+                                             ", stiffness_n_per_m: 5000, damping_ns_per_m: 50"},
+      {"free", 30, ""},
+  };
+}
+
+// The phases of the sequence into plan.phases, their perturbations into the stage files;
+// returns the sequence's trials.
+std::uint64_t add_unstructured_phases(Plan& plan, const TaskConfig& circle, StageFiles& sequence) {
+  std::uint64_t trial = 0;
+  for (const SequenceStep& s : unstructured_steps(CirclePath(circle))) {
+    const std::uint64_t n = plan.quick ? std::max<std::uint64_t>(1, s.trials / 10) : s.trials;
+    Phase p{s.name, trial, trial + n, s.yaml};
+    plan.phases.push_back(p);
+    if (!s.yaml.empty()) sequence.perturbations.emplace_back(p, s.yaml);
+    trial += n;
+  }
+  return trial;
+}
+
+// Sensitivity on the circle, fewer trials per point; 1x and 50 ms are the circle stages.
+void add_sensitivity(PlanBuilder& b, Plan& plan, const TaskConfig& circle) {
+  plan.sensitivity_trials = plan.quick ? 6 : 300;
+  plan.final_window_trials = plan.quick ? 2 : 50;
+  const auto point = [&](const std::string& name, const std::string& label, const char* controller, StageFiles files,
+                         Params extra) {
+    b.add(circle, name, controller, plan.sensitivity_trials, std::move(files), std::move(extra), "", false, "sensitivity");
+    plan.stages.back().sensitivity = label;
+  };
+  for (double scale : {0.5, 2.0}) {
+    for (const char* c : {"cerebellar", "factory", "position"}) {
+      const std::string name = "stiffness-" + num(scale) + "x-" + c;
+      StageFiles files;
+      files.arm_file = (fs::path(b.dir_of(name)) / "arm.yaml").string();
+      point(name, "stiffness " + num(scale) + "x", c, files, {});
+      plan.stages.back().arm_yaml = scaled_arm_yaml(circle, scale);
+    }
+  }
+  for (double delay_s : {0.02, 0.1}) {
+    StageFiles files;
+    files.aligned_delay_s = delay_s;
+    const std::string ms = num(delay_s * 1e3);
+    point("delay-" + ms + "ms-cerebellar", "delay " + ms + " ms", "cerebellar", files,
+          {{"afferent_delay_s", num(delay_s)}, {"efferent_delay_s", num(delay_s)}});
+  }
+}
+
+}  // namespace
+
+Plan make_plan(const std::string& config_dir, const std::string& out_dir, bool quick) {
+  Plan plan;
+  plan.quick = quick;
+  const fs::path tasks = fs::path(config_dir) / "tasks";
+  PlanBuilder b(plan, out_dir, quick);
   const TaskConfig circle = load_task((tasks / "circle.yaml").string());
   const TaskConfig eight = load_task((tasks / "eight.yaml").string());
   const TaskConfig reaching = load_task((tasks / "target_reaching.yaml").string());
@@ -201,97 +336,15 @@ Plan make_plan(const std::string& config_dir, const std::string& out_dir, bool q
 
   // The paper's learning tasks; target reaching first: the longest stage starts first.
   const std::uint64_t n_learn = quick ? 8 : 500, n_reach = quick ? 16 : 1000;
-  for (const char* c : {"cerebellar", "factory", "position"})
-    add(reaching, std::string("target_reaching-") + c, c, n_reach, {}, {}, "", true, "target_reaching");
-  for (const char* c : {"cerebellar", "factory", "position"}) add(circle, std::string("circle-") + c, c, n_learn, {}, {}, "", true, "circle");
-
-  // The unstructured sequence on the learnt circle (Fig. 7). Where things sit comes from the
-  // circle's own end-effector path: its centre c, and the desired point at a trial time.
-  const Trajectory traj = make_trajectory(circle.position_path, circle.velocity_path, circle.sample_period_s,
-                                          circle.samples_per_trial, circle.segments);
-  const ForwardKinematics fk = make_forward_kinematics(circle.arm);
-  std::array<double, 3> centre{0.0, 0.0, 0.0};
-  for (std::size_t k = 0; k < circle.samples_per_trial; ++k) {
-    const auto p = fk(traj.sample(0, k).position_rad);
-    for (int i = 0; i < 3; ++i) centre[i] += p[i] / static_cast<double>(circle.samples_per_trial);
-  }
-  const auto at = [&](double t_s) {
-    const auto k = std::min(circle.samples_per_trial - 1, static_cast<std::size_t>(std::lround(t_s / circle.sample_period_s)));
-    return fk(traj.sample(0, k).position_rad);
-  };
-  const auto outward = [&](double t_s) {  // horizontal unit vector from the centre to the path at t
-    const auto p = at(t_s);
-    const double dx = p[0] - centre[0], dy = p[1] - centre[1], r = std::hypot(dx, dy);
-    return std::array<double, 3>{dx / r, dy / r, 0.0};
-  };
-  const auto scaled = [&](double x, double factor) {
-    std::array<double, 3> v = outward(x);
-    for (double& c : v) c *= factor;
-    return v;
-  };
-  // The band is tied 0.3 m below the circle's centre (a table); the push is one finger's 5 N,
-  // outward, for 0.3 s; the guide's hand leads the end effector along the chord from its
-  // desired point at 0.5 s to the one at 1.5 s; the person stands 25 mm inside the circle at 1 s.
-  const std::array<double, 3> band_anchor{centre[0], centre[1], centre[2] - 0.3};
-  const auto p1 = at(1.0);
-  const auto u1 = outward(1.0);
-  const std::array<double, 3> wall{p1[0] - 0.025 * u1[0], p1[1] - 0.025 * u1[1], p1[2]};
-  struct Step { const char* name; std::uint64_t trials; std::string yaml; };
-  const std::vector<Step> steps = {
-      {"learnt circle", 20, ""},
-      {"payload 0.5 kg attached", 60, "type: payload, mass_kg: 0.5, rod_length_m: 0.3"},
-      {"payload detached", 40, ""},
-      {"elastic band attached", 60, "type: elastic_band, anchor_m: " + vec(band_anchor) + ", stiffness_n_per_m: 50, rest_length_m: 0.1"},
-      {"elastic band detached", 40, ""},
-      {"one-finger push", 10, "type: push, force_n: " + vec(scaled(0.5, 5.0)) + ", start_s: 0.5, duration_s: 0.3"},
-      {"free", 10, ""},
-      {"person guiding", 10, "type: guide, from_m: " + vec(at(0.5)) + ", to_m: " + vec(at(1.5)) +
-                                 ", start_s: 0.5, duration_s: 1.0, stiffness_n_per_m: 200, damping_ns_per_m: 10"},
-      {"free", 10, ""},
-      {"person in the path (block)", 10, "type: block, point_m: " + vec(wall) + ", normal: " + vec(scaled(1.0, -1.0)) +
-                                             ", stiffness_n_per_m: 5000, damping_ns_per_m: 50"},
-      {"free", 30, ""},
-  };
-  std::uint64_t trial = 0;
+  b.add_all(reaching, "target_reaching", n_reach, {}, "", true, "target_reaching");
+  b.add_all(circle, "circle", n_learn, {}, "", true, "circle");
+  // The unstructured sequence on the learnt circle (Fig. 7).
   StageFiles sequence;
-  for (const Step& s : steps) {
-    const std::uint64_t n = quick ? std::max<std::uint64_t>(1, s.trials / 10) : s.trials;
-    Phase p{s.name, trial, trial + n, s.yaml};
-    plan.phases.push_back(p);
-    if (!s.yaml.empty()) sequence.perturbations.emplace_back(p, s.yaml);
-    trial += n;
-  }
-  for (const char* c : {"cerebellar", "factory", "position"})
-    add(circle, std::string("unstructured-") + c, c, trial, sequence, {},
-        std::string(c) == "cerebellar" ? "circle-cerebellar" : "", false, "unstructured");
-
-  for (const char* c : {"cerebellar", "factory", "position"}) add(eight, std::string("eight-") + c, c, n_learn, {}, {}, "", true, "eight");
-  for (const char* c : {"cerebellar", "factory", "position"}) add(unseen, std::string("unseen-") + c, c, n_learn, {}, {}, "", true, "unseen");
-
-  // Sensitivity on the circle, fewer trials per point; 1x and 50 ms are the circle stages.
-  plan.sensitivity_trials = quick ? 6 : 300;
-  plan.final_window_trials = quick ? 2 : 50;
-  const auto sensitivity_stage = [&](const std::string& name, const std::string& label, const char* controller,
-                                     StageFiles files, Params extra) {
-    add(circle, name, controller, plan.sensitivity_trials, std::move(files), std::move(extra), "", false, "sensitivity");
-    plan.stages.back().sensitivity = label;
-  };
-  for (double scale : {0.5, 2.0}) {
-    for (const char* c : {"cerebellar", "factory", "position"}) {
-      const std::string name = "stiffness-" + num(scale) + "x-" + c;
-      StageFiles files;
-      files.arm_file = (fs::path(dir_of(name)) / "arm.yaml").string();
-      sensitivity_stage(name, "stiffness " + num(scale) + "x", c, files, {});
-      plan.stages.back().arm_yaml = scaled_arm_yaml(circle, scale);
-    }
-  }
-  for (double delay_s : {0.02, 0.1}) {
-    StageFiles files;
-    files.aligned_delay_s = delay_s;
-    const std::string ms = num(delay_s * 1e3);
-    sensitivity_stage("delay-" + ms + "ms-cerebellar", "delay " + ms + " ms", "cerebellar", files,
-                      {{"afferent_delay_s", num(delay_s)}, {"efferent_delay_s", num(delay_s)}});
-  }
+  const std::uint64_t sequence_trials = add_unstructured_phases(plan, circle, sequence);
+  b.add_all(circle, "unstructured", sequence_trials, sequence, "circle-cerebellar", false, "unstructured");
+  b.add_all(eight, "eight", n_learn, {}, "", true, "eight");
+  b.add_all(unseen, "unseen", n_learn, {}, "", true, "unseen");
+  add_sensitivity(b, plan, circle);
   return plan;
 }
 

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -113,121 +114,165 @@ class StageProgress {
 
 }  // namespace
 
-std::vector<StageOutcome> run_stages(const Plan& plan, const std::string& program, const std::string& out_dir, int jobs,
-                                     const std::vector<StageOutcome>& done_before) {
-  const std::size_t n = plan.stages.size();
-  std::vector<StageOutcome> out(n);
-  std::vector<std::string> dirs(n);
-  std::uint64_t total = 0;
-  const auto kept = [&](std::size_t i) { return i < done_before.size() && done_before[i].ok; };
-  for (std::size_t i = 0; i < n; ++i) {
-    const Stage& s = plan.stages[i];
-    dirs[i] = (fs::path(out_dir) / s.name).string();
-    total += s.trials;
-    if (kept(i)) {
-      out[i] = done_before[i];
-      continue;
+namespace {
+
+enum class StageState { kPending, kRunning, kDone };
+
+// The stages of one run_stages call: which are pending, running (as which child, on which
+// CPU slot) and done, and the progress bar over all of them.
+class StageRunner {
+ public:
+  StageRunner(const Plan& plan, const std::string& program, const std::string& out_dir, int jobs,
+              const std::vector<StageOutcome>& done_before)
+      : plan_(plan), program_(program), n_(plan.stages.size()), jobs_(jobs), out_(n_), dirs_(n_),
+        state_(n_, StageState::kPending), started_(n_), cpus_(usable_cpu_ids()) {
+    std::uint64_t total = 0;
+    for (std::size_t i = 0; i < n_; ++i) {
+      const Stage& s = plan.stages[i];
+      dirs_[i] = (fs::path(out_dir) / s.name).string();
+      total += s.trials;
+      if (i < done_before.size() && done_before[i].ok) {
+        out_[i] = done_before[i];
+        state_[i] = StageState::kDone;
+        ++finished_;
+        finished_trials_ += trials_done(dirs_[i]);
+        continue;
+      }
+      fs::create_directories(dirs_[i]);
+      std::ofstream((fs::path(dirs_[i]) / "task.yaml").string()) << s.task_yaml;
+      if (!s.arm_yaml.empty()) std::ofstream((fs::path(dirs_[i]) / "arm.yaml").string()) << s.arm_yaml;
+      out_[i].name = s.name;
+      out_[i].log = (fs::path(dirs_[i]) / "run.log").string();
     }
-    fs::create_directories(dirs[i]);
-    std::ofstream((fs::path(dirs[i]) / "task.yaml").string()) << s.task_yaml;
-    if (!s.arm_yaml.empty()) std::ofstream((fs::path(dirs[i]) / "arm.yaml").string()) << s.arm_yaml;
-    out[i].name = s.name;
-    out[i].log = (fs::path(dirs[i]) / "run.log").string();
+    progress_ = std::make_unique<StageProgress>(total, finished_trials_);
   }
 
-  enum class State { kPending, kRunning, kDone };
-  std::vector<State> state(n, State::kPending);
-  std::map<pid_t, std::size_t> running;
-  // jobs > 1: each running stage holds a slot, and a slot is a CPU.
-  const std::vector<int> cpus = usable_cpu_ids();
-  std::map<pid_t, std::size_t> slot_of;
-  const auto free_slot = [&] {
-    std::size_t slot = 0;
-    while (std::any_of(slot_of.begin(), slot_of.end(), [&](const auto& held) { return held.second == slot; })) ++slot;
-    return slot;
-  };
-  std::vector<std::chrono::steady_clock::time_point> started(n);
-  std::uint64_t finished_trials = 0;
-  std::size_t finished = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (kept(i)) {
-      state[i] = State::kDone;
-      ++finished;
-      finished_trials += trials_done(dirs[i]);
+  std::vector<StageOutcome> run() {
+    while (finished_ < n_) {
+      start_ready();
+      int status = 0;
+      const pid_t pid = waitpid(-1, &status, WNOHANG);
+      if (pid > 0 && running_.count(pid) != 0) {
+        reap(pid, status);
+        continue;
+      }
+      if (pid < 0 && running_.empty() && finished_ < n_) continue;  // nothing running: start the next
+      show_running();
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
     }
-  StageProgress progress(total, finished_trials);
+    progress_->show(finished_trials_, finished_, n_, "", true);
+    return out_;
+  }
+
+ private:
+  std::size_t index_of(const std::string& name) const {
+    for (std::size_t i = 0; i < n_; ++i)
+      if (plan_.stages[i].name == name) return i;
+    return n_;
+  }
+
+  std::size_t free_slot() const {
+    std::size_t slot = 0;
+    while (std::any_of(slot_of_.begin(), slot_of_.end(), [&](const auto& held) { return held.second == slot; })) ++slot;
+    return slot;
+  }
+
+  void finish_unrun(std::size_t i, const std::string& why) {
+    state_[i] = StageState::kDone;
+    ++finished_;
+    out_[i].why = why;
+  }
+
+  // Starts pending stages, up to `jobs` at once, each after the stage it depends on succeeded.
+  void start_ready() {
+    for (std::size_t i = 0; i < n_ && running_.size() < static_cast<std::size_t>(jobs_); ++i) {
+      if (state_[i] != StageState::kPending) continue;
+      const Stage& s = plan_.stages[i];
+      const std::size_t dep = s.depends_on.empty() ? n_ : index_of(s.depends_on);
+      const bool dep_failed = dep < n_ && state_[dep] == StageState::kDone && !out_[dep].ok;
+      if (g_stop != 0 || dep_failed) {
+        finish_unrun(i, g_stop != 0 ? "not run: interrupted" : "not run: " + s.depends_on + " failed");
+        progress_->note("stage " + s.name + ": " + out_[i].why);
+        continue;
+      }
+      if (dep < n_ && state_[dep] != StageState::kDone) continue;
+      start(i);
+    }
+  }
+
+  void start(std::size_t i) {
+    const Stage& s = plan_.stages[i];
+    std::vector<std::string> args = {"run", (fs::path(dirs_[i]) / "task.yaml").string(), "--out", dirs_[i], "--telemetry",
+                                     s.telemetry_trials.empty() ? "none" : join(s.telemetry_trials)};
+    const std::size_t slot = free_slot();
+    const int cpu = jobs_ > 1 && !cpus_.empty() ? cpus_[slot % cpus_.size()] : -1;
+    const pid_t pid = spawn(program_, args, out_[i].log, cpu);
+    started_[i] = std::chrono::steady_clock::now();
+    if (pid < 0) {
+      finish_unrun(i, "cannot fork");
+      return;
+    }
+    running_[pid] = i;
+    slot_of_[pid] = slot;
+    state_[i] = StageState::kRunning;
+  }
+
+  void reap(pid_t pid, int status) {
+    const std::size_t i = running_[pid];
+    running_.erase(pid);
+    slot_of_.erase(pid);
+    state_[i] = StageState::kDone;
+    ++finished_;
+    StageOutcome& o = out_[i];
+    o.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_[i]).count();
+    o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    o.ok = o.exit_code == 0;
+    if (!o.ok)
+      o.why = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
+                                  : "exit code " + std::to_string(o.exit_code);
+    finished_trials_ += trials_done(dirs_[i]);
+    progress_->note("stage " + plan_.stages[i].name + (o.ok ? ": done" : ": FAILED (" + o.why + "), see " + o.log) +
+                    " in " + std::to_string(static_cast<long>(o.wall_s)) + " s");
+  }
+
+  void show_running() {
+    std::uint64_t done = finished_trials_;
+    std::string names;
+    for (const auto& [p, i] : running_) {
+      done += trials_done(dirs_[i]);
+      names += (names.empty() ? "" : ", ") + plan_.stages[i].name;
+    }
+    progress_->show(done, finished_, n_, names, false);
+  }
+
+  const Plan& plan_;
+  const std::string& program_;
+  const std::size_t n_;
+  const int jobs_;
+  std::vector<StageOutcome> out_;
+  std::vector<std::string> dirs_;
+  std::vector<StageState> state_;
+  std::vector<std::chrono::steady_clock::time_point> started_;
+  const std::vector<int> cpus_;  // jobs > 1: each running stage holds a slot, and a slot is a CPU
+  std::map<pid_t, std::size_t> running_;
+  std::map<pid_t, std::size_t> slot_of_;
+  std::uint64_t finished_trials_ = 0;
+  std::size_t finished_ = 0;
+  std::unique_ptr<StageProgress> progress_;
+};
+
+}  // namespace
+
+std::vector<StageOutcome> run_stages(const Plan& plan, const std::string& program, const std::string& out_dir, int jobs,
+                                     const std::vector<StageOutcome>& done_before) {
+  StageRunner runner(plan, program, out_dir, jobs, done_before);
   g_stop = 0;
   struct sigaction sa {}, old_int {}, old_term {};
   sa.sa_handler = on_stop;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
-
-  const auto index_of = [&](const std::string& name) {
-    for (std::size_t i = 0; i < n; ++i)
-      if (plan.stages[i].name == name) return i;
-    return n;
-  };
-  while (finished < n) {
-    for (std::size_t i = 0; i < n && running.size() < static_cast<std::size_t>(jobs); ++i) {
-      if (state[i] != State::kPending) continue;
-      const Stage& s = plan.stages[i];
-      const std::size_t dep = s.depends_on.empty() ? n : index_of(s.depends_on);
-      const bool dep_failed = dep < n && state[dep] == State::kDone && !out[dep].ok;
-      if (g_stop != 0 || dep_failed) {
-        state[i] = State::kDone;
-        ++finished;
-        out[i].why = g_stop != 0 ? "not run: interrupted" : "not run: " + s.depends_on + " failed";
-        progress.note("stage " + s.name + ": " + out[i].why);
-        continue;
-      }
-      if (dep < n && state[dep] != State::kDone) continue;
-      std::vector<std::string> args = {"run", (fs::path(dirs[i]) / "task.yaml").string(), "--out", dirs[i], "--telemetry",
-                                       s.telemetry_trials.empty() ? "none" : join(s.telemetry_trials)};
-      const std::size_t slot = free_slot();
-      const int cpu = jobs > 1 && !cpus.empty() ? cpus[slot % cpus.size()] : -1;
-      const pid_t pid = spawn(program, args, out[i].log, cpu);
-      started[i] = std::chrono::steady_clock::now();
-      if (pid < 0) {
-        state[i] = State::kDone;
-        ++finished;
-        out[i].why = "cannot fork";
-        continue;
-      }
-      running[pid] = i;
-      slot_of[pid] = slot;
-      state[i] = State::kRunning;
-    }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid > 0 && running.count(pid) != 0) {
-      const std::size_t i = running[pid];
-      running.erase(pid);
-      slot_of.erase(pid);
-      state[i] = State::kDone;
-      ++finished;
-      out[i].wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started[i]).count();
-      out[i].exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      out[i].ok = out[i].exit_code == 0;
-      if (!out[i].ok)
-        out[i].why = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
-                                         : "exit code " + std::to_string(out[i].exit_code);
-      finished_trials += trials_done(dirs[i]);
-      progress.note("stage " + plan.stages[i].name + (out[i].ok ? ": done" : ": FAILED (" + out[i].why + "), see " + out[i].log) +
-                    " in " + std::to_string(static_cast<long>(out[i].wall_s)) + " s");
-      continue;
-    }
-    if (pid < 0 && running.empty() && finished < n) continue;  // nothing running: start the next
-    std::uint64_t done = finished_trials;
-    std::string names;
-    for (const auto& [p, i] : running) {
-      done += trials_done(dirs[i]);
-      names += (names.empty() ? "" : ", ") + plan.stages[i].name;
-    }
-    progress.show(done, finished, n, names, false);
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  }
-  progress.show(finished_trials, finished, n, "", true);
+  std::vector<StageOutcome> out = runner.run();
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
   return out;

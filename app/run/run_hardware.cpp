@@ -1,5 +1,6 @@
 #include "run/run_hardware.hpp"
 
+#include "config/error_context.hpp"
 #include "purkinje/services/rt_setup.hpp"
 #include "purkinje/types/error.hpp"
 
@@ -8,21 +9,6 @@ namespace purkinje::app {
 namespace {
 
 constexpr int kDdsThreadsBelowLoop = 10;  // SCHED_FIFO priority steps
-
-// Runs `build`; its error names `file` first, and a library's own exception becomes AsError.
-template <class AsError, class Build>
-auto naming_file(const std::string& file, Build&& build) -> decltype(build()) {
-  try {
-    return build();
-  } catch (const NoSimulatorError&) {
-    throw;  // about the build, not the file
-  } catch (Error& e) {
-    e.add_context(file);
-    throw;
-  } catch (const std::exception& e) {
-    throw AsError(file + ": " + e.what());
-  }
-}
 
 RunHardware open_simulated_arm(const RunInput& in) {
   RunHardware hw;

@@ -99,27 +99,7 @@ void write_events(JsonWriter& j, const char* key, const std::vector<RunFault>& e
   j.end_array();
 }
 
-}  // namespace
-
-double mean_mae(const std::vector<TrialResult>& results, std::size_t n, bool first, bool aligned) {
-  const std::size_t count = std::min(n, results.size());
-  if (count == 0) return 0.0;
-  double sum = 0.0;
-  for (std::size_t i = 0; i < count; ++i) {
-    const TrialResult& r = first ? results[i] : results[results.size() - count + i];
-    sum += aligned ? r.mae_aligned_rad : r.mae_rad;
-  }
-  return sum / static_cast<double>(count);
-}
-
-std::string summary_json(const TaskConfig& task, const std::string& controller, const PluginInfo& plugin,
-                         const RtReport& rt, const TickStats& ticks, const RunTotals& totals) {
-  JsonWriter j;
-  j.begin_object();
-  j.key("versions").begin_object().field("purkinje", PURKINJE_VERSION).field("yaml_cpp", PURKINJE_YAML_CPP_VERSION);
-  j.field("simbody", PURKINJE_SIMBODY_VERSION).field("controller_abi", static_cast<std::uint64_t>(plugin.abi_version));
-  j.end_object();
-
+void write_task(JsonWriter& j, const TaskConfig& task) {
   j.key("task").begin_object();
   j.field("file", task.file).field("name", task.name);
   j.key("trajectory").begin_object().field("position", task.position_path);
@@ -134,17 +114,9 @@ std::string summary_json(const TaskConfig& task, const std::string& controller, 
   write_arm(j, task);
   j.end_object();
 
-  j.key("controller").begin_object().field("name", controller).field("plugin", plugin.path);
-  write_parameters(j, task, controller);
-  j.end_object();
-  j.key("controllers").begin_array();
-  for (const std::string& name : totals.controllers) j.value(name);
-  j.end_array();
-  j.key("switches").begin_array();
-  for (const ScheduledSwitch& s : task.switches)
-    j.begin_object().field("trial", s.trial).field("controller", s.controller).field("origin", s.origin).end_object();
-  j.end_array();
+}
 
+void write_loop(JsonWriter& j, const TaskConfig& task, const RtReport& rt, const RunTotals& totals) {
   j.key("loop").begin_object().field("hal", totals.hal).field("clock", totals.clock).field("rate_hz", 1.0 / task.sample_period_s);
   j.field("fallback", totals.fallback).field("max_torque_rate_nm_s", totals.max_torque_rate_nm_s);
   j.field("max_torque_step_nm", totals.max_torque_step_nm);
@@ -170,6 +142,9 @@ std::string summary_json(const TaskConfig& task, const std::string& controller, 
     j.end_object().end_object();
   }
 
+}
+
+void write_totals(JsonWriter& j, const TaskConfig& task, const TickStats& ticks, const RunTotals& totals) {
   const double rtf = totals.wall_time_s > 0.0 ? totals.simulated_time_s / totals.wall_time_s : 0.0;
   j.key("totals").begin_object();
   j.field("trials", totals.trials_completed).field("trials_requested", totals.trials_requested);
@@ -206,6 +181,42 @@ std::string summary_json(const TaskConfig& task, const std::string& controller, 
     j.end_array();
   }
   j.end_object();
+}
+
+}  // namespace
+
+double mean_mae(const std::vector<TrialResult>& results, std::size_t n, bool first, bool aligned) {
+  const std::size_t count = std::min(n, results.size());
+  if (count == 0) return 0.0;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const TrialResult& r = first ? results[i] : results[results.size() - count + i];
+    sum += aligned ? r.mae_aligned_rad : r.mae_rad;
+  }
+  return sum / static_cast<double>(count);
+}
+
+std::string summary_json(const TaskConfig& task, const std::string& controller, const PluginInfo& plugin,
+                         const RtReport& rt, const TickStats& ticks, const RunTotals& totals) {
+  JsonWriter j;
+  j.begin_object();
+  j.key("versions").begin_object().field("purkinje", PURKINJE_VERSION).field("yaml_cpp", PURKINJE_YAML_CPP_VERSION);
+  j.field("simbody", PURKINJE_SIMBODY_VERSION).field("controller_abi", static_cast<std::uint64_t>(plugin.abi_version));
+  j.end_object();
+  write_task(j, task);
+  j.key("controller").begin_object().field("name", controller).field("plugin", plugin.path);
+  write_parameters(j, task, controller);
+  j.end_object();
+  j.key("controllers").begin_array();
+  for (const std::string& name : totals.controllers) j.value(name);
+  j.end_array();
+  j.key("switches").begin_array();
+  for (const ScheduledSwitch& s : task.switches)
+    j.begin_object().field("trial", s.trial).field("controller", s.controller).field("origin", s.origin).end_object();
+  j.end_array();
+
+  write_loop(j, task, rt, totals);
+  write_totals(j, task, ticks, totals);
   j.end_object();
   return j.str();
 }

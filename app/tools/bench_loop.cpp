@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "config/config_paths.hpp"
+#include "config/error_context.hpp"
+#include "config/exit_code.hpp"
 #include "config/task_config.hpp"
 #include "purkinje/cerebellar/cerebellar_controller.hpp"
 #include "purkinje/loop/control_loop.hpp"
@@ -129,146 +131,190 @@ double sum_of(const std::vector<double>& xs) {
   return s;
 }
 
-int fail(int code, const std::string& message) {
-  std::fprintf(stderr, "purkinje: bench loop: %s\n", message.c_str());
-  return code;
+// The task, its trajectory, the arm at the start pose and the cerebellum, configured as a run would.
+struct LoopBench {
+  std::string task_file;
+  TaskConfig task;
+  Trajectory trajectory;
+  std::uint64_t ticks = 0;
+  std::uint64_t trials = 0;
+  std::vector<std::uint32_t> segments;
+  std::unique_ptr<InProcessArm> arm;
+  cerebellar::CerebellarController controller;
+  double build_s = 0.0;
+};
+
+// Throws ConfigError (the task), or the arm's or controller's error naming the task file.
+void set_up(LoopBench& b, const BenchLoopOptions& options) {
+  b.task = load_task(b.task_file);
+  TaskConfig& task = b.task;
+  b.trajectory = make_trajectory(task.position_path, task.velocity_path, task.sample_period_s, task.samples_per_trial,
+                                 task.segments);
+  b.ticks = static_cast<std::uint64_t>(std::llround(options.seconds / task.sample_period_s));
+  b.trials = std::max<std::uint64_t>(1, (b.ticks + task.samples_per_trial - 1) / task.samples_per_trial);
+  b.segments = trial_segments(task.order, task.segments, b.trials, task.seed);
+  const JointReference& start = b.trajectory.sample(b.segments.front(), 0);
+  task.arm.initial_position_rad.assign(start.position_rad.begin(), start.position_rad.begin() + b.trajectory.dof);
+  naming_file<SimulationError>(b.task_file, [&] {
+    b.arm = make_in_process_arm(task.arm);
+    b.arm->reset(start.position_rad);
+    // The run's configuration of the controller: the arm and task part, the task's parameters.
+    ControllerConfig config = base_controller_config(b.arm->hardware(), task, b.trajectory);
+    config.params = task.parameters_for("cerebellar");
+    if (!options.pipeline.empty()) config.params.set_text("pipeline", options.pipeline);
+    const double t0 = now_us(CLOCK_MONOTONIC);
+    b.controller.configure(config);
+    b.build_s = 1e-6 * (now_us(CLOCK_MONOTONIC) - t0);
+  });
+}
+
+struct LoopBenchRun {
+  explicit LoopBenchRun(std::uint64_t ticks) : times(ticks) {}
+  TickTimes times;
+  std::vector<TrialResult> results;  // the whole trials'
+  double wall_s = 0.0;
+  double process_cpu_s = 0.0;        // every thread's: with `pipeline`, the loop thread's is not all
+};
+
+// The trials in the lockstep loop, each tick timed; throws LoopError when the loop stops.
+LoopBenchRun run_bench(LoopBench& b) {
+  const TaskConfig& task = b.task;
+  LoopBenchRun r(b.ticks);
+  TimedArm timed_arm(b.arm->hardware(), r.times);
+  TimedController timed_controller(b.controller, r.times);
+  LoopConfig loop_config;
+  loop_config.rate_hz = 1.0 / task.sample_period_s;
+  loop_config.clock = ClockMode::kLockstep;
+  ControlLoop loop(timed_arm, loop_config);
+  TrialReference reference(b.trajectory, b.segments);
+  const auto delay_samples = static_cast<std::size_t>(std::lround(task.aligned_delay_s / task.sample_period_s));
+  TrialMetrics metrics(kMaeJoints, delay_samples, task.samples_per_trial);
+  MetricsObserver observer(metrics, b.arm.get());
+  loop.set_command_guard({task.max_torque_rate_nm_s, true});
+  const Status attached = loop.set_controller(&timed_controller);
+  if (!attached) throw LoopError(attached.message);
+  loop.set_reference(&reference);
+  loop.set_observer(&observer);
+  TrialPerturbations previous;
+  const double wall0 = now_us(CLOCK_MONOTONIC), process0 = now_us(CLOCK_PROCESS_CPUTIME_ID);
+  for (std::uint64_t trial = 0; trial < b.trials; ++trial) {
+    const TrialPerturbations now = task.perturbations_for(trial);
+    b.arm->begin_trial(now, trial == 0 ? nullptr : &previous);
+    previous = now;
+    reference.begin_trial(trial, loop.ticks_done());
+    metrics.begin_trial();
+    const std::uint64_t n = std::min<std::uint64_t>(task.samples_per_trial, b.ticks - loop.ticks_done());
+    const Status status = loop.run_ticks(n);
+    if (!status) throw LoopError("trial " + std::to_string(trial) + ": " + status.message);
+    if (n == task.samples_per_trial) r.results.push_back(metrics.result());
+  }
+  r.wall_s = 1e-6 * (now_us(CLOCK_MONOTONIC) - wall0);
+  r.process_cpu_s = 1e-6 * (now_us(CLOCK_PROCESS_CPUTIME_ID) - process0);
+  return r;
+}
+
+// What the bench reports, from the ticks' times and the network's counters.
+struct LoopBenchFigures {
+  double simulated_s = 0.0, cpu_s = 0.0, arm_s = 0.0, ctl_s = 0.0, peak_rss_mb = 0.0;
+  Percentiles cpu, wall, arm_cpu, ctl_cpu;
+  cerebellar::LayerSpikes spikes;
+  std::uint64_t deferred = 0, max_wait = 0;
+  double mae_first = 0.0, mae_last = 0.0;
+  const char* engine = "fast";
+  double per_s(std::uint64_t n) const { return static_cast<double>(n) / simulated_s; }
+};
+
+LoopBenchFigures figures_of(const LoopBench& b, const LoopBenchRun& r) {
+  LoopBenchFigures f;
+  f.simulated_s = static_cast<double>(r.times.count) * b.task.sample_period_s;
+  f.cpu = summarise(r.times.tick_cpu);
+  f.wall = summarise(r.times.tick_wall);
+  f.arm_cpu = summarise(r.times.arm_cpu);
+  f.ctl_cpu = summarise(r.times.controller_cpu);
+  f.cpu_s = 1e-6 * sum_of(r.times.tick_cpu);
+  f.arm_s = 1e-6 * sum_of(r.times.arm_cpu);
+  f.ctl_s = 1e-6 * sum_of(r.times.controller_cpu);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  f.peak_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  const cerebellar::CerebellumEngine& net = *b.controller.network();
+  f.spikes = net.total_spikes();
+  const auto* fast = b.controller.fast_network();
+  f.deferred = fast != nullptr ? fast->ltd_stats().deferred_updates : 0;
+  f.max_wait = fast != nullptr ? fast->ltd_stats().max_delay_steps : 0;
+  f.mae_first = r.results.empty() ? 0.0 : r.results.front().mae_rad;
+  f.mae_last = r.results.empty() ? 0.0 : r.results.back().mae_rad;
+  f.engine = net.kind() == cerebellar::EngineKind::kFast ? "fast" : "reference";
+  return f;
+}
+
+void print_json(const LoopBench& b, const LoopBenchRun& r, const LoopBenchFigures& f) {
+  const double s = f.simulated_s;
+  JsonWriter j;
+  j.begin_object().field("what", "Simbody arm + cerebellar controller, lockstep, " + b.task.name + " task");
+  j.field("rt_factor", s / f.cpu_s).field("rt_factor_wall", s / r.wall_s);
+  j.field("rt_factor_controller", s / f.ctl_s).field("rt_factor_arm", s / f.arm_s);
+  j.field("rt_factor_process_cpu", s / r.process_cpu_s).field("pipelined", b.controller.pipelined());
+  j.field("tick_us_p50", f.cpu.p50).field("tick_us_p99", f.cpu.p99).field("tick_us_p999", f.cpu.p999);
+  j.field("tick_us_max", f.cpu.max).field("clock", "CLOCK_THREAD_CPUTIME_ID");
+  j.key("tick_wall_us").begin_object().field("p50", f.wall.p50).field("p99", f.wall.p99).field("p999", f.wall.p999);
+  j.field("max", f.wall.max).end_object();
+  j.key("split_cpu_us").begin_object();
+  j.field("arm_mean", f.arm_cpu.mean).field("arm_p50", f.arm_cpu.p50).field("arm_p999", f.arm_cpu.p999);
+  j.field("controller_mean", f.ctl_cpu.mean).field("controller_p50", f.ctl_cpu.p50);
+  j.field("controller_p999", f.ctl_cpu.p999).field("arm_share", f.arm_s / f.cpu_s).end_object();
+  j.field("peak_rss_mb", f.peak_rss_mb).field("build_s", b.build_s);
+  j.key("spikes_per_s").begin_object().field("mf", f.per_s(f.spikes.mf)).field("gc", f.per_s(f.spikes.gc));
+  j.field("pc", f.per_s(f.spikes.pc)).field("dcn", f.per_s(f.spikes.dcn)).field("cf", f.per_s(f.spikes.cf)).end_object();
+  j.field("ltd_deferred_updates", f.deferred).field("ltd_max_delay_steps", f.max_wait);
+  j.field("trials_scored", static_cast<std::uint64_t>(r.results.size()));
+  j.field("mae_first_rad", f.mae_first).field("mae_last_rad", f.mae_last);
+  j.key("config").begin_object().field("task", b.task_file).field("engine", f.engine);
+  j.field("simulated_s", s).field("ticks", static_cast<std::uint64_t>(r.times.count));
+  j.field("period_s", b.task.sample_period_s).end_object();
+  j.end_object();
+  std::fputs(j.str().c_str(), stdout);
+}
+
+void print_text(const LoopBench& b, const LoopBenchRun& r, const LoopBenchFigures& f) {
+  const double s = f.simulated_s;
+  std::printf("arm + cerebellar controller (%s engine%s), lockstep, %s task: %.2f s simulated (%zu ticks)\n", f.engine,
+              b.controller.pipelined() ? ", network stepped on a second core" : ", one thread", b.task.name.c_str(), s,
+              r.times.count);
+  std::printf("  real-time factor %.1f (loop thread CPU), %.1f (wall), %.1f (all threads' CPU); "
+              "controller's update alone %.1f, arm alone %.1f\n",
+              s / f.cpu_s, s / r.wall_s, s / r.process_cpu_s, s / f.ctl_s, s / f.arm_s);
+  std::printf("  tick CPU us: p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f   (wall: p50 %.1f p99 %.1f p99.9 %.1f max %.1f)\n",
+              f.cpu.p50, f.cpu.p99, f.cpu.p999, f.cpu.max, f.wall.p50, f.wall.p99, f.wall.p999, f.wall.max);
+  std::printf("  split, CPU us per tick: arm mean %.1f (p50 %.1f, p99.9 %.1f), controller mean %.1f (p50 %.1f, "
+              "p99.9 %.1f); arm %.0f %% of the tick\n",
+              f.arm_cpu.mean, f.arm_cpu.p50, f.arm_cpu.p999, f.ctl_cpu.mean, f.ctl_cpu.p50, f.ctl_cpu.p999,
+              100.0 * f.arm_s / f.cpu_s);
+  std::printf("  peak RSS %.1f MB; controller built in %.3f s\n", f.peak_rss_mb, b.build_s);
+  std::printf("  spikes/s: mf %.0f  gc %.0f  pc %.0f  dcn %.0f  cf %.0f;  LTD deferred %llu updates (longest wait "
+              "%llu steps)\n",
+              f.per_s(f.spikes.mf), f.per_s(f.spikes.gc), f.per_s(f.spikes.pc), f.per_s(f.spikes.dcn),
+              f.per_s(f.spikes.cf), static_cast<unsigned long long>(f.deferred),
+              static_cast<unsigned long long>(f.max_wait));
+  std::printf("  MAE first trial %.4f rad, last %.4f rad (%zu whole trials)\n", f.mae_first, f.mae_last,
+              r.results.size());
 }
 
 }  // namespace
 
 int bench_loop(const BenchLoopOptions& options) {
-  const std::string task_file = options.task_file.empty() ? default_task_file() : options.task_file;
-  TaskConfig task;
-  Trajectory trajectory;
-  std::unique_ptr<InProcessArm> arm;
-  cerebellar::CerebellarController controller;
+  LoopBench b;
+  b.task_file = options.task_file.empty() ? default_task_file() : options.task_file;
   try {
-    task = load_task(task_file);
-    trajectory = make_trajectory(task.position_path, task.velocity_path, task.sample_period_s, task.samples_per_trial,
-                                 task.segments);
-  } catch (const ConfigError& e) {
-    return fail(2, e.what());
-  }
-  const auto ticks = static_cast<std::uint64_t>(std::llround(options.seconds / task.sample_period_s));
-  const std::uint64_t trials = std::max<std::uint64_t>(1, (ticks + task.samples_per_trial - 1) / task.samples_per_trial);
-  const std::vector<std::uint32_t> segments = trial_segments(task.order, task.segments, trials, task.seed);
-  TrialReference reference(trajectory, segments);
-  const JointReference& start = trajectory.sample(segments.front(), 0);
-  task.arm.initial_position_rad.assign(start.position_rad.begin(), start.position_rad.begin() + trajectory.dof);
-  double build_s = 0.0;
-  try {
-    arm = make_in_process_arm(task.arm);
-    arm->reset(start.position_rad);
-    // The run's configuration of the controller: the arm and task part, the task's parameters.
-    ControllerConfig config = base_controller_config(arm->hardware(), task, trajectory);
-    config.params = task.parameters_for("cerebellar");
-    if (!options.pipeline.empty()) config.params.set_text("pipeline", options.pipeline);
-    const double t0 = now_us(CLOCK_MONOTONIC);
-    controller.configure(config);
-    build_s = 1e-6 * (now_us(CLOCK_MONOTONIC) - t0);
+    set_up(b, options);
+    const LoopBenchRun r = run_bench(b);
+    const LoopBenchFigures f = figures_of(b, r);
+    if (options.json)
+      print_json(b, r, f);
+    else
+      print_text(b, r, f);
   } catch (const std::exception& e) {
-    return fail(2, task_file + ": " + e.what());
-  }
-
-  TickTimes times(ticks);
-  TimedArm timed_arm(arm->hardware(), times);
-  TimedController timed_controller(controller, times);
-  LoopConfig loop_config;
-  loop_config.rate_hz = 1.0 / task.sample_period_s;
-  loop_config.clock = ClockMode::kLockstep;
-  ControlLoop loop(timed_arm, loop_config);
-  const auto delay_samples = static_cast<std::size_t>(std::lround(task.aligned_delay_s / task.sample_period_s));
-  TrialMetrics metrics(kMaeJoints, delay_samples, task.samples_per_trial);
-  MetricsObserver observer(metrics, arm.get());
-  std::vector<TrialResult> results;
-  try {
-    loop.set_command_guard({task.max_torque_rate_nm_s, true});
-    const Status attached = loop.set_controller(&timed_controller);
-    if (!attached) throw LoopError(attached.message);
-    loop.set_reference(&reference);
-    loop.set_observer(&observer);
-    TrialPerturbations previous;
-    const double wall0 = now_us(CLOCK_MONOTONIC), process0 = now_us(CLOCK_PROCESS_CPUTIME_ID);
-    for (std::uint64_t trial = 0; trial < trials; ++trial) {
-      const TrialPerturbations now = task.perturbations_for(trial);
-      arm->begin_trial(now, trial == 0 ? nullptr : &previous);
-      previous = now;
-      reference.begin_trial(trial, loop.ticks_done());
-      metrics.begin_trial();
-      const std::uint64_t n = std::min<std::uint64_t>(task.samples_per_trial, ticks - loop.ticks_done());
-      const Status status = loop.run_ticks(n);
-      if (!status) throw LoopError("trial " + std::to_string(trial) + ": " + status.message);
-      if (n == task.samples_per_trial) results.push_back(metrics.result());
-    }
-    const double wall_s = 1e-6 * (now_us(CLOCK_MONOTONIC) - wall0);
-    // Every thread's: with the network on a second core, the loop thread's CPU is not all the work.
-    const double process_cpu_s = 1e-6 * (now_us(CLOCK_PROCESS_CPUTIME_ID) - process0);
-
-    const double simulated_s = static_cast<double>(times.count) * task.sample_period_s;
-    const Percentiles cpu = summarise(times.tick_cpu), wall = summarise(times.tick_wall);
-    const Percentiles arm_cpu = summarise(times.arm_cpu), ctl_cpu = summarise(times.controller_cpu);
-    const double cpu_s = 1e-6 * sum_of(times.tick_cpu), arm_s = 1e-6 * sum_of(times.arm_cpu);
-    const double ctl_s = 1e-6 * sum_of(times.controller_cpu);
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    const double peak_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
-    const cerebellar::CerebellumEngine& net = *controller.network();
-    const cerebellar::LayerSpikes& spikes = net.total_spikes();
-    const auto per_s = [&](std::uint64_t n) { return static_cast<double>(n) / simulated_s; };
-    const auto* fast = controller.fast_network();
-    const std::uint64_t deferred = fast != nullptr ? fast->ltd_stats().deferred_updates : 0;
-    const std::uint64_t max_wait = fast != nullptr ? fast->ltd_stats().max_delay_steps : 0;
-    const double mae_first = results.empty() ? 0.0 : results.front().mae_rad;
-    const double mae_last = results.empty() ? 0.0 : results.back().mae_rad;
-    const char* engine = net.kind() == cerebellar::EngineKind::kFast ? "fast" : "reference";
-
-    if (options.json) {
-      JsonWriter j;
-      j.begin_object().field("what", "Simbody arm + cerebellar controller, lockstep, " + task.name + " task");
-      j.field("rt_factor", simulated_s / cpu_s).field("rt_factor_wall", simulated_s / wall_s);
-      j.field("rt_factor_controller", simulated_s / ctl_s).field("rt_factor_arm", simulated_s / arm_s);
-      j.field("rt_factor_process_cpu", simulated_s / process_cpu_s).field("pipelined", controller.pipelined());
-      j.field("tick_us_p50", cpu.p50).field("tick_us_p99", cpu.p99).field("tick_us_p999", cpu.p999);
-      j.field("tick_us_max", cpu.max).field("clock", "CLOCK_THREAD_CPUTIME_ID");
-      j.key("tick_wall_us").begin_object().field("p50", wall.p50).field("p99", wall.p99).field("p999", wall.p999);
-      j.field("max", wall.max).end_object();
-      j.key("split_cpu_us").begin_object();
-      j.field("arm_mean", arm_cpu.mean).field("arm_p50", arm_cpu.p50).field("arm_p999", arm_cpu.p999);
-      j.field("controller_mean", ctl_cpu.mean).field("controller_p50", ctl_cpu.p50);
-      j.field("controller_p999", ctl_cpu.p999).field("arm_share", arm_s / cpu_s).end_object();
-      j.field("peak_rss_mb", peak_rss_mb).field("build_s", build_s);
-      j.key("spikes_per_s").begin_object().field("mf", per_s(spikes.mf)).field("gc", per_s(spikes.gc));
-      j.field("pc", per_s(spikes.pc)).field("dcn", per_s(spikes.dcn)).field("cf", per_s(spikes.cf)).end_object();
-      j.field("ltd_deferred_updates", deferred).field("ltd_max_delay_steps", max_wait);
-      j.field("trials_scored", static_cast<std::uint64_t>(results.size()));
-      j.field("mae_first_rad", mae_first).field("mae_last_rad", mae_last);
-      j.key("config").begin_object().field("task", task_file).field("engine", engine);
-      j.field("simulated_s", simulated_s).field("ticks", static_cast<std::uint64_t>(times.count));
-      j.field("period_s", task.sample_period_s).end_object();
-      j.end_object();
-      std::fputs(j.str().c_str(), stdout);
-    } else {
-      std::printf("arm + cerebellar controller (%s engine%s), lockstep, %s task: %.2f s simulated (%zu ticks)\n", engine,
-                  controller.pipelined() ? ", network stepped on a second core" : ", one thread", task.name.c_str(),
-                  simulated_s, times.count);
-      std::printf("  real-time factor %.1f (loop thread CPU), %.1f (wall), %.1f (all threads' CPU); "
-                  "controller's update alone %.1f, arm alone %.1f\n",
-                  simulated_s / cpu_s, simulated_s / wall_s, simulated_s / process_cpu_s, simulated_s / ctl_s,
-                  simulated_s / arm_s);
-      std::printf("  tick CPU us: p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f   (wall: p50 %.1f p99 %.1f p99.9 %.1f max %.1f)\n",
-                  cpu.p50, cpu.p99, cpu.p999, cpu.max, wall.p50, wall.p99, wall.p999, wall.max);
-      std::printf("  split, CPU us per tick: arm mean %.1f (p50 %.1f, p99.9 %.1f), controller mean %.1f (p50 %.1f, "
-                  "p99.9 %.1f); arm %.0f %% of the tick\n",
-                  arm_cpu.mean, arm_cpu.p50, arm_cpu.p999, ctl_cpu.mean, ctl_cpu.p50, ctl_cpu.p999, 100.0 * arm_s / cpu_s);
-      std::printf("  peak RSS %.1f MB; controller built in %.3f s\n", peak_rss_mb, build_s);
-      std::printf("  spikes/s: mf %.0f  gc %.0f  pc %.0f  dcn %.0f  cf %.0f;  LTD deferred %llu updates (longest wait "
-                  "%llu steps)\n",
-                  per_s(spikes.mf), per_s(spikes.gc), per_s(spikes.pc), per_s(spikes.dcn), per_s(spikes.cf),
-                  static_cast<unsigned long long>(deferred), static_cast<unsigned long long>(max_wait));
-      std::printf("  MAE first trial %.4f rad, last %.4f rad (%zu whole trials)\n", mae_first, mae_last, results.size());
-    }
-  } catch (const std::exception& e) {
-    return fail(1, e.what());
+    return report_error(e, "bench loop: ");
   }
   return 0;
 }

@@ -93,60 +93,47 @@ ControllerConfig bench_config(const std::vector<JointVector>& q, const std::vect
   return c;
 }
 
-}  // namespace
-
-CerebellumBenchResult run_cerebellum_bench(const CerebellumBenchOptions& o) {
-  const std::string dir = PURKINJE_TRAJECTORY_DIR;
-  const auto q = read_samples(o.position_file.empty() ? dir + "/horizontalCircle_1000samples_2seconds_r12_position.txt"
-                                                      : o.position_file);
-  const auto qdot = read_samples(o.velocity_file.empty()
-                                     ? dir + "/horizontalCircle_1000samples_2seconds_r12_velocity.txt"
-                                     : o.velocity_file);
-  if (q.size() != qdot.size()) throw ConfigError("bench: position and velocity files differ in length");
-  const ControllerConfig config = bench_config(q, qdot, o);
-
-  CerebellumBenchResult r;
-  CerebellarController ctl;
-  const double t_build = now_s(CLOCK_MONOTONIC);
-  ctl.configure(config);
-  r.build_s = now_s(CLOCK_MONOTONIC) - t_build;
-  CerebellumEngine& net = *ctl.network();
-  r.engine = net.kind() == EngineKind::kFast ? "fast" : "reference";
-  r.shape = net.shape();
-  r.gc = r.shape.gc_count();
-  r.pc = r.shape.pc_count();
-  r.synapses = net.weights().size();
-  r.ltd_budget_updates = static_cast<double>(ctl.settings().fast.ltd_budget_updates);
-
-  const std::size_t n = q.size();
-  const auto lag = static_cast<std::size_t>(std::lround(o.lag_s / config.period_s));
-  Xoshiro256 noise(o.seed ^ 0x5eedull);
-  JointState state;
-  state.dof = kArmJoints;
-  JointReference ref;
-  ref.dof = kArmJoints;
-  JointCommand cmd;
-  const auto sample = [&](std::size_t k) {
-    ref.position_rad = q[k % n];
-    ref.velocity_rad_s = qdot[k % n];
-    const std::size_t late = (k + n * (1 + lag / n) - lag) % n;
+// The controller's input at step k: the desired trajectory, and an actual state `lag` late plus
+// uniform noise (the closed loop's error, without the arm).
+class BenchFeed {
+ public:
+  BenchFeed(std::vector<JointVector> q, std::vector<JointVector> qdot, const CerebellumBenchOptions& o, double period_s)
+      : q_(std::move(q)), qdot_(std::move(qdot)), noise_rad_(o.noise_rad),
+        lag_(static_cast<std::size_t>(std::lround(o.lag_s / period_s))), noise_(o.seed ^ 0x5eedull) {
+    state.dof = kArmJoints;
+    ref.dof = kArmJoints;
+  }
+  void sample(std::size_t k) {
+    const std::size_t n = q_.size();
+    ref.position_rad = q_[k % n];
+    ref.velocity_rad_s = qdot_[k % n];
+    const std::size_t late = (k + n * (1 + lag_ / n) - lag_) % n;
     for (std::size_t j = 0; j < kArmJoints; ++j) {
-      state.position_rad[j] = q[late][j] + o.noise_rad * (2.0 * noise.uniform() - 1.0);
-      state.velocity_rad_s[j] = qdot[late][j];
+      state.position_rad[j] = q_[late][j] + noise_rad_ * (2.0 * noise_.uniform() - 1.0);
+      state.velocity_rad_s[j] = qdot_[late][j];
     }
-  };
-  sample(0);
-  ctl.activate(state, cmd);
+  }
+  JointState state;
+  JointReference ref;
+  JointCommand cmd;
 
-  r.steps = static_cast<std::size_t>(std::lround(o.seconds / config.period_s));
+ private:
+  std::vector<JointVector> q_, qdot_;
+  double noise_rad_;
+  std::size_t lag_;
+  Xoshiro256 noise_;
+};
+
+// The steady ticks: every update() timed with the thread's CPU clock and the wall clock.
+void time_ticks(CerebellarController& ctl, BenchFeed& feed, double period_s, CerebellumBenchResult& r) {
   std::vector<double> cpu_us(r.steps), wall_us(r.steps);
   double cpu_total = 0.0, wall_total = 0.0, error_sum = 0.0;
   const auto* fast = ctl.fast_network();
   for (std::size_t k = 0; k < r.steps; ++k) {
-    sample(k);
-    UpdateInput in{static_cast<double>(k) * config.period_s, config.period_s, &state, &ref};
+    feed.sample(k);
+    UpdateInput in{static_cast<double>(k) * period_s, period_s, &feed.state, &feed.ref};
     const double c0 = now_s(CLOCK_THREAD_CPUTIME_ID), w0 = now_s(CLOCK_MONOTONIC);
-    ctl.update(in, cmd);
+    ctl.update(in, feed.cmd);
     const double c1 = now_s(CLOCK_THREAD_CPUTIME_ID), w1 = now_s(CLOCK_MONOTONIC);
     cpu_us[k] = 1e6 * (c1 - c0);
     wall_us[k] = 1e6 * (w1 - w0);
@@ -155,44 +142,50 @@ CerebellumBenchResult run_cerebellum_bench(const CerebellumBenchOptions& o) {
     for (std::size_t j = 0; j < r.shape.joints; ++j) error_sum += std::abs(ctl.error()[j]);
     if (fast != nullptr) r.gc_classes_max = std::max(r.gc_classes_max, fast->granule_class_count());
   }
-  r.seconds = static_cast<double>(r.steps) * config.period_s;
+  r.seconds = static_cast<double>(r.steps) * period_s;
   r.rt_factor = r.seconds / cpu_total;
   r.rt_factor_wall = r.seconds / wall_total;
   r.cpu = percentiles(cpu_us);
   r.wall = percentiles(wall_us);
-  const LayerSpikes& t = net.total_spikes();
+  const LayerSpikes& t = ctl.network()->total_spikes();
   r.spikes_per_s_mf = static_cast<double>(t.mf) / r.seconds;
   r.spikes_per_s_gc = static_cast<double>(t.gc) / r.seconds;
   r.spikes_per_s_pc = static_cast<double>(t.pc) / r.seconds;
   r.spikes_per_s_dcn = static_cast<double>(t.dcn) / r.seconds;
   r.spikes_per_s_cf = static_cast<double>(t.cf) / r.seconds;
   r.mean_abs_error = error_sum / static_cast<double>(r.steps * r.shape.joints);
+}
 
-  // Worst case: every CF of every micro-complex in one step, then the ticks that carry its
-  // deferred LTD; the controller's own ticks continue around it.
+// Worst case: every CF of every micro-complex in one step, then the ticks that carry its
+// deferred LTD; the controller's own ticks continue around it.
+void time_worst_case(CerebellarController& ctl, BenchFeed& feed, double period_s, std::size_t bursts,
+                     CerebellumBenchResult& r) {
+  CerebellumEngine& net = *ctl.network();
+  const auto* fast = ctl.fast_network();
   MossyFibreEncoder mossy(r.shape, ctl.settings().mf_ranges);
   std::vector<std::uint32_t> mf(r.shape.joints * NetworkShape::kVariables), all_cf(r.pc);
   for (std::size_t i = 0; i < r.pc; ++i) all_cf[i] = static_cast<std::uint32_t>(i);
+  const auto update = [&](std::size_t k) {
+    feed.sample(k);
+    UpdateInput in{static_cast<double>(k) * period_s, period_s, &feed.state, &feed.ref};
+    ctl.update(in, feed.cmd);
+  };
   std::vector<double> worst;
   std::size_t k = r.steps;
-  for (std::size_t b = 0; b < o.worst_case_bursts; ++b) {
-    for (std::size_t m = 0; m < 100; ++m, ++k) {
-      sample(k);
-      UpdateInput in{static_cast<double>(k) * config.period_s, config.period_s, &state, &ref};
-      ctl.update(in, cmd);
-    }
-    sample(k);
-    mossy.encode(ref.position_rad, state.position_rad, ref.velocity_rad_s, state.velocity_rad_s, mf);
+  for (std::size_t b = 0; b < bursts; ++b) {
+    for (std::size_t m = 0; m < 100; ++m, ++k) update(k);
+    feed.sample(k);
+    mossy.encode(feed.ref.position_rad, feed.state.position_rad, feed.ref.velocity_rad_s, feed.state.velocity_rad_s, mf);
     const std::uint64_t before = fast != nullptr ? fast->ltd_stats().updates : 0;
     const double c0 = now_s(CLOCK_THREAD_CPUTIME_ID), w0 = now_s(CLOCK_MONOTONIC);
     net.step(mf, all_cf);
     double burst_cpu = 1e6 * (now_s(CLOCK_THREAD_CPUTIME_ID) - c0);
     r.worst_tick_wall_us = std::max(r.worst_tick_wall_us, 1e6 * (now_s(CLOCK_MONOTONIC) - w0));
     for (std::size_t m = 0; m < 20; ++m) {  // the ticks after it, which carry deferred LTD
-      sample(++k);
-      UpdateInput in{static_cast<double>(k) * config.period_s, config.period_s, &state, &ref};
+      feed.sample(++k);
+      UpdateInput in{static_cast<double>(k) * period_s, period_s, &feed.state, &feed.ref};
       const double d0 = now_s(CLOCK_THREAD_CPUTIME_ID), e0 = now_s(CLOCK_MONOTONIC);
-      ctl.update(in, cmd);
+      ctl.update(in, feed.cmd);
       burst_cpu = std::max(burst_cpu, 1e6 * (now_s(CLOCK_THREAD_CPUTIME_ID) - d0));
       r.worst_tick_wall_us = std::max(r.worst_tick_wall_us, 1e6 * (now_s(CLOCK_MONOTONIC) - e0));
     }
@@ -209,7 +202,38 @@ CerebellumBenchResult run_cerebellum_bench(const CerebellumBenchOptions& o) {
     r.ltd_max_delay_steps = fast->ltd_stats().max_delay_steps;
   }
   r.ltd_history_overflows = net.ltd_history_overflows();
+}
 
+}  // namespace
+
+CerebellumBenchResult run_cerebellum_bench(const CerebellumBenchOptions& o) {
+  const std::string dir = PURKINJE_TRAJECTORY_DIR;
+  auto q = read_samples(o.position_file.empty() ? dir + "/horizontalCircle_1000samples_2seconds_r12_position.txt"
+                                                : o.position_file);
+  auto qdot = read_samples(o.velocity_file.empty() ? dir + "/horizontalCircle_1000samples_2seconds_r12_velocity.txt"
+                                                   : o.velocity_file);
+  if (q.size() != qdot.size()) throw ConfigError("bench: position and velocity files differ in length");
+  const ControllerConfig config = bench_config(q, qdot, o);
+
+  CerebellumBenchResult r;
+  CerebellarController ctl;
+  const double t_build = now_s(CLOCK_MONOTONIC);
+  ctl.configure(config);
+  r.build_s = now_s(CLOCK_MONOTONIC) - t_build;
+  const CerebellumEngine& net = *ctl.network();
+  r.engine = net.kind() == EngineKind::kFast ? "fast" : "reference";
+  r.shape = net.shape();
+  r.gc = r.shape.gc_count();
+  r.pc = r.shape.pc_count();
+  r.synapses = net.weights().size();
+  r.ltd_budget_updates = static_cast<double>(ctl.settings().fast.ltd_budget_updates);
+
+  BenchFeed feed(std::move(q), std::move(qdot), o, config.period_s);
+  feed.sample(0);
+  ctl.activate(feed.state, feed.cmd);
+  r.steps = static_cast<std::size_t>(std::lround(o.seconds / config.period_s));
+  time_ticks(ctl, feed, config.period_s, r);
+  time_worst_case(ctl, feed, config.period_s, o.worst_case_bursts, r);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   r.peak_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
