@@ -62,6 +62,7 @@ add_library(purkinje_app_run STATIC
   run/trials_csv.cpp
   run/run_summary.cpp
   run/plots.cpp
+  run/child_program.cpp
   run/progress.cpp)
 target_link_libraries(purkinje_app_run PUBLIC purkinje_app_trial purkinje::rt_core purkinje::json purkinje::hal_dds)
 target_compile_definitions(purkinje_app_run PRIVATE
@@ -86,15 +87,13 @@ add_library(purkinje_app_tools STATIC
   tools/bench_cerebellum.cpp
   tools/cerebellum_bench.cpp
   tools/ctl.cpp
-  tools/soak.cpp)
+  tools/soak.cpp
+  tools/process_memory.cpp)
 target_link_libraries(purkinje_app_tools PUBLIC purkinje_app_run purkinje::cerebellum)
 if(TARGET purkinje::sim_simbody)
   target_sources(purkinje_app_tools PRIVATE tools/sim_commands.cpp tools/bench_loop.cpp tools/sim_robot.cpp)
   target_link_libraries(purkinje_app_tools PUBLIC purkinje::dynamics_validation)
 endif()
-# `purkinje bench cerebellum` reads the circle task's trajectory from the source tree.
-set_source_files_properties(tools/cerebellum_bench.cpp PROPERTIES
-  COMPILE_DEFINITIONS PURKINJE_TRAJECTORY_DIR="${PROJECT_SOURCE_DIR}/config/trajectories")
 
 # Every room, for the tests.
 add_library(purkinje_app INTERFACE)

@@ -1,3 +1,5 @@
+#include "experiment/experiment_command.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -7,7 +9,6 @@
 
 #include "config/config_paths.hpp"
 #include "config/exit_code.hpp"
-#include "experiment/experiment_command.hpp"
 #include "experiment/plan.hpp"
 #include "experiment/report.hpp"
 #include "experiment/runner.hpp"

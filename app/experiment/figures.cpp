@@ -1,10 +1,10 @@
 #include "experiment/figures.hpp"
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "run/child_program.hpp"
 #include "trial/trajectory.hpp"
 
 namespace purkinje::app {
@@ -15,7 +15,9 @@ namespace fs = std::filesystem;
 
 constexpr std::size_t kJoints = 6;  // s0..w1, the learnt joints
 
-std::string q(const fs::path& p) { return std::string("'").append(p.string()).append("'"); }
+// A file of the experiment's folder as the script names it: relative to the folder, where
+// gnuplot runs (child_program.hpp), so the folder's own name never enters the script.
+std::string q(const FigureContext& c, const fs::path& p) { return gnuplot_quoted(p.lexically_relative(c.out_dir).string()); }
 
 fs::path results(const FigureContext& c) { return fs::path(c.out_dir) / "results"; }
 fs::path stage_file(const FigureContext& c, const std::string& stage, const std::string& file) {
@@ -28,12 +30,12 @@ std::string render(const FigureContext& c, const std::string& name, const std::s
   fs::create_directories(dir / "data");
   const fs::path gp = dir / "data" / (name + ".gp");
   const fs::path png = dir / (name + ".png");
-  std::ofstream(gp) << "set terminal pngcairo size 1400,1000 noenhanced font ',10'\nset output " << q(png)
+  std::ofstream(gp) << "set terminal pngcairo size 1400,1000 noenhanced font ',10'\nset output " << q(c, png)
                     << "\nset datafile separator ','\nset grid\n" << script;
-  const fs::path log = dir / "data" / (name + ".log");
-  const int rc = std::system(("gnuplot " + q(gp) + " >" + q(log) + " 2>&1").c_str());
-  if (rc != 0 || !fs::exists(png) || fs::file_size(png) == 0) {
-    if (c.warnings) c.warnings->push_back(name + ".png: gnuplot failed (see " + fs::relative(log, c.out_dir).string() + ")");
+  const std::string log = "results/data/" + name + ".log";
+  const bool ok = run_gnuplot(c.out_dir, "results/data/" + name + ".gp", log);
+  if (!ok || !fs::exists(png) || fs::file_size(png) == 0) {
+    if (c.warnings) c.warnings->push_back(name + ".png: gnuplot failed (see " + log + ")");
     return "";
   }
   return "results/" + name + ".png";
@@ -71,18 +73,18 @@ std::string plot_learning(const FigureContext& c, const std::string& stem) {
   std::ostringstream g;
   g << "set multiplot layout 4,2 title '" << stem << ": MAE per trial, cerebellar (red), factory (green), ideal position (blue)'\n"
     << "set logscale y\nset xlabel 'trial'\nset ylabel 'MAE (rad)'\n"
-    << "set title 'mean over s0..w1'\nplot " << q(cer) << " skip 1 using 1:" << aligned
-    << " with lines lc 'red' title 'cerebellar, delay-aligned', " << q(cer) << " skip 1 using 1:" << same
+    << "set title 'mean over s0..w1'\nplot " << q(c, cer) << " skip 1 using 1:" << aligned
+    << " with lines lc 'red' title 'cerebellar, delay-aligned', " << q(c, cer) << " skip 1 using 1:" << same
     << " with lines lc 'orange' title 'cerebellar, same instant'"
-    << (have_fac ? ", " + q(fac) + " skip 1 using 1:" + std::to_string(same) + " with lines lc 'dark-green' title 'factory, same instant'" : "")
-    << (have_pos ? ", " + q(pos) + " skip 1 using 1:" + std::to_string(same) + " with lines lc 'blue' title 'ideal position, same instant'" : "")
+    << (have_fac ? ", " + q(c, fac) + " skip 1 using 1:" + std::to_string(same) + " with lines lc 'dark-green' title 'factory, same instant'" : "")
+    << (have_pos ? ", " + q(c, pos) + " skip 1 using 1:" + std::to_string(same) + " with lines lc 'blue' title 'ideal position, same instant'" : "")
     << "\n";
   for (std::size_t j = 0; j < kJoints; ++j) {
     const std::string col = std::to_string(column_of(cer, "mae_" + kJointShortNames[j] + "_rad"));
-    g << "set title '" << kJointShortNames[j] << " (same instant)'\nplot " << q(cer) << " skip 1 using 1:" << col
+    g << "set title '" << kJointShortNames[j] << " (same instant)'\nplot " << q(c, cer) << " skip 1 using 1:" << col
       << " with lines lc 'red' notitle"
-      << (have_fac ? ", " + q(fac) + " skip 1 using 1:" + col + " with lines lc 'dark-green' notitle" : "")
-      << (have_pos ? ", " + q(pos) + " skip 1 using 1:" + col + " with lines lc 'blue' notitle" : "") << "\n";
+      << (have_fac ? ", " + q(c, fac) + " skip 1 using 1:" + col + " with lines lc 'dark-green' notitle" : "")
+      << (have_pos ? ", " + q(c, pos) + " skip 1 using 1:" + col + " with lines lc 'blue' notitle" : "") << "\n";
   }
   g << "unset multiplot\n";
   return render(c, "learning_" + stem, g.str());
@@ -109,11 +111,11 @@ std::string plot_dcn_torques(const FigureContext& c, const Stage& s) {
     const std::uint64_t trial = s.figure_trials[w];
     const double start = static_cast<double>(trial) * n;
     g << "set title '" << labels[w] << " (trial " << trial << ")'\nset ylabel 'DCN (per joint: 50 agonist, 50 antagonist)'\n"
-      << "plot " << q(raster) << " skip 1 using (($2-" << start << ")*" << c.period_s << "):($1==" << w
+      << "plot " << q(c, raster) << " skip 1 using (($2-" << start << ")*" << c.period_s << "):($1==" << w
       << " ? $3 : 1/0) with points pt 7 ps 0.12 lc 'black' notitle\n"
       << "set ylabel 'torque (N m)'\nplot ";
     for (std::size_t j = 0; j < kJoints; ++j)
-      g << (j ? ", " : "") << q(telemetry) << " skip 1 using (($" << tick << "-" << start << ")*" << c.period_s
+      g << (j ? ", " : "") << q(c, telemetry) << " skip 1 using (($" << tick << "-" << start << ")*" << c.period_s
         << "):(floor($" << tick << "/" << n << ")==" << trial << " ? $" << tau0 + j << " : 1/0) with lines title '"
         << kJointShortNames[j] << "'";
     g << "\n";
@@ -155,8 +157,8 @@ std::string plot_paths(const FigureContext& c, const Stage& cer, const Stage& po
       }
     std::ostringstream p;
     p << "set title '" << s->name << ": trials " << s->density_from << "-" << s->trials - 1 << "'\n"
-      << "plot " << q(actual) << " using 1:2 with points pt 7 ps 0.25 lc rgb '#D0C00000' title 'actual (translucent: denser = darker)', "
-      << q(desired) << " using 1:2 with lines lw 2 lc 'black' title 'desired'\n";
+      << "plot " << q(c, actual) << " using 1:2 with points pt 7 ps 0.25 lc rgb '#D0C00000' title 'actual (translucent: denser = darker)', "
+      << q(c, desired) << " using 1:2 with lines lw 2 lc 'black' title 'desired'\n";
     panels.push_back(p.str());
   }
   if (panels.empty()) return "";
@@ -186,15 +188,15 @@ std::string plot_unstructured(const FigureContext& c, const std::vector<Phase>& 
     << "set logscale y\nset key bottom left opaque box\nplot ";
   bool first = true;
   if (fs::exists(cer)) {
-    g << q(cer) << " skip 1 using 1:" << column_of(cer, "mae_aligned_rad") << " with linespoints pt 7 ps 0.4 lc 'red' title 'cerebellar (delay-aligned)'";
+    g << q(c, cer) << " skip 1 using 1:" << column_of(cer, "mae_aligned_rad") << " with linespoints pt 7 ps 0.4 lc 'red' title 'cerebellar (delay-aligned)'";
     first = false;
   }
   if (fs::exists(fac)) {
-    g << (first ? "" : ", ") << q(fac) << " skip 1 using 1:" << column_of(fac, "mae_rad") << " with linespoints pt 7 ps 0.4 lc 'dark-green' title 'factory (same instant)'";
+    g << (first ? "" : ", ") << q(c, fac) << " skip 1 using 1:" << column_of(fac, "mae_rad") << " with linespoints pt 7 ps 0.4 lc 'dark-green' title 'factory (same instant)'";
     first = false;
   }
   if (fs::exists(pos))
-    g << (first ? "" : ", ") << q(pos) << " skip 1 using 1:" << column_of(pos, "mae_rad") << " with linespoints pt 7 ps 0.4 lc 'blue' title 'ideal position (same instant)'";
+    g << (first ? "" : ", ") << q(c, pos) << " skip 1 using 1:" << column_of(pos, "mae_rad") << " with linespoints pt 7 ps 0.4 lc 'blue' title 'ideal position (same instant)'";
   g << "\n";
   return render(c, "unstructured", g.str());
 }

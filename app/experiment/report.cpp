@@ -9,6 +9,7 @@
 #include "config/task_config.hpp"
 #include "experiment/figures.hpp"
 #include "experiment/stage_csv.hpp"
+#include "run/child_program.hpp"
 #include "trial/forward_kinematics.hpp"
 
 namespace purkinje::app {

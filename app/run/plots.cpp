@@ -1,14 +1,13 @@
-#include "purkinje/types/error.hpp"
 #include "run/plots.hpp"
 
-#include <unistd.h>
-
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
+
+#include "purkinje/types/error.hpp"
+#include "run/child_program.hpp"
 
 namespace purkinje::app {
 
@@ -16,7 +15,7 @@ namespace {
 
 constexpr std::size_t kPlottedJoints = 6;  // s0..w1, the paper's joints
 
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
+std::string quoted(const std::string& name) { return gnuplot_quoted(name); }
 
 void write_trace_data(const std::string& path, const TrialTrace& t, const ForwardKinematics& fk) {
   std::ofstream out(path);
@@ -111,52 +110,38 @@ std::vector<TrialTrace> read_telemetry_traces(const std::string& csv_path, const
   return traces;
 }
 
-bool gnuplot_available() {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return false;
-  std::istringstream dirs(path);
-  std::string dir;
-  while (std::getline(dirs, dir, ':'))
-    if (!dir.empty() && ::access((dir + "/gnuplot").c_str(), X_OK) == 0) return true;
-  return false;
-}
-
-std::vector<std::string> make_plots(const std::string& out_dir, const std::string& trials_csv,
-                                    const std::vector<TrialTrace>& traces, const ForwardKinematics& fk,
-                                    const std::vector<std::string>& joint_names, std::string& warning) {
+std::vector<std::string> make_plots(const std::string& out_dir, const std::vector<TrialTrace>& traces,
+                                    const ForwardKinematics& fk, const std::vector<std::string>& joint_names,
+                                    std::string& warning) {
   namespace fs = std::filesystem;
   const fs::path dir(out_dir);
-  std::vector<std::string> pngs;
+  std::vector<std::string> pngs = {"mae.png"};
   std::ostringstream g;
-  g << "# Written by purkinje run; re-run with: gnuplot plots.gp\n"
+  g << "# Written by purkinje run; re-run in this folder with: gnuplot plots.gp\n"
     << "set terminal pngcairo size 1200,900 noenhanced\n"
     << "set datafile separator ','\nset key autotitle columnhead\nset grid\n"
-    << "set output " << quoted((dir / "mae.png").string()) << "\n"
+    << "set output " << quoted("mae.png") << "\n"
     << "set title 'MAE per trial (mean over s0..w1)'\nset xlabel 'trial'\nset ylabel 'MAE (rad)'\n"
     << "set logscale y\n"
-    << "plot " << quoted(trials_csv) << " using 1:4 with linespoints title 'same instant', '' using 1:5 with "
+    << "plot " << quoted("trials.csv") << " using 1:4 with linespoints title 'same instant', '' using 1:5 with "
     << "linespoints title 'delay-aligned'\n"
     << "unset logscale y\nset datafile separator whitespace\nset key noautotitle\n";
-  pngs.push_back((dir / "mae.png").string());
 
   const TrialTrace* first = traces.size() >= 1 && !traces.front().time_s.empty() ? &traces.front() : nullptr;
   const TrialTrace* last = traces.size() >= 2 && !traces.back().time_s.empty() ? &traces.back() : first;
+  const std::string first_data = "plot_first_trial.dat", last_data = "plot_last_trial.dat";
   if (first != nullptr) {
-    const std::string first_data = (dir / "plot_first_trial.dat").string();
-    const std::string last_data = (dir / "plot_last_trial.dat").string();
-    write_trace_data(first_data, *first, fk);
-    write_trace_data(last_data, *last, fk);
-    g << joints_plot((dir / "joints_first.png").string(), first_data, *first, joint_names)
-      << joints_plot((dir / "joints_last.png").string(), last_data, *last, joint_names);
-    pngs.push_back((dir / "joints_first.png").string());
-    pngs.push_back((dir / "joints_last.png").string());
+    write_trace_data((dir / first_data).string(), *first, fk);
+    write_trace_data((dir / last_data).string(), *last, fk);
+    g << joints_plot("joints_first.png", first_data, *first, joint_names)
+      << joints_plot("joints_last.png", last_data, *last, joint_names);
+    pngs.push_back("joints_first.png");
+    pngs.push_back("joints_last.png");
   }
   if (first != nullptr && fk) {
-    const std::string first_data = (dir / "plot_first_trial.dat").string();
-    const std::string last_data = (dir / "plot_last_trial.dat").string();
     const std::size_t ee = 1 + 2 * kPlottedJoints;  // column of ee_des_x
     g << "set terminal pngcairo size 900,900 noenhanced\n"
-      << "set output " << quoted((dir / "ee_path.png").string()) << "\n"
+      << "set output " << quoted("ee_path.png") << "\n"
       << "set title 'end effector, horizontal plane'\nset xlabel 'x (m)'\nset ylabel 'y (m)'\nset size ratio -1\n"
       << "plot " << quoted(first_data) << " using " << ee + 1 << ":" << ee + 2 << " with lines lw 3 lc 'black' "
       << "title 'desired (trial " << first->trial << ")', "
@@ -166,18 +151,17 @@ std::vector<std::string> make_plots(const std::string& out_dir, const std::strin
       << "title 'actual (trial " << first->trial << ")', "
       << quoted(last_data) << " using " << ee + 4 << ":" << ee + 5 << " with lines lc 'blue' "
       << "title 'actual (trial " << last->trial << ")'\n";
-    pngs.push_back((dir / "ee_path.png").string());
+    pngs.push_back("ee_path.png");
   }
 
-  const std::string script = (dir / "plots.gp").string();
-  std::ofstream(script) << g.str();
-  const std::string log = (dir / "plots.log").string();
-  const int rc = std::system(("gnuplot " + quoted(script) + " >" + quoted(log) + " 2>&1").c_str());
-  if (rc != 0) warning = "gnuplot failed (see " + log + ")";
+  std::ofstream((dir / "plots.gp").string()) << g.str();
+  // Every path in the script is relative to the run's folder, where gnuplot runs.
+  const bool ok = run_gnuplot(out_dir, "plots.gp", "plots.log");
+  if (!ok) warning = "gnuplot failed (see " + (dir / "plots.log").string() + ")";
   std::vector<std::string> written;
   for (const std::string& p : pngs)
-    if (fs::exists(p) && fs::file_size(p) > 0) written.push_back(p);
-  if (rc == 0) fs::remove(log);
+    if (fs::exists(dir / p) && fs::file_size(dir / p) > 0) written.push_back((dir / p).string());
+  if (ok) fs::remove(dir / "plots.log");
   return written;
 }
 

@@ -1,6 +1,6 @@
 // PNG plots of a run with gnuplot (pngcairo), from trials.csv and the telemetry: the MAE
 // per trial, desired vs actual per joint, and the end-effector path in the x-y plane.
-// Off-RT, after the run. A missing gnuplot is a warning, never an error.
+// Off-RT, after the run. A missing gnuplot is a warning, never an error (child_program.hpp runs it).
 #pragma once
 
 #include <cstdint>
@@ -26,13 +26,12 @@ std::vector<TrialTrace> read_telemetry_traces(const std::string& csv_path, const
                                               std::size_t samples_per_trial, double period_s,
                                               const std::vector<std::string>& joint_names);
 
-bool gnuplot_available();
-
 // Writes mae.png and, given traces (first, last), joints_first.png, joints_last.png and
-// ee_path.png (only given fk), plus the data and the script beside them. Returns the PNGs written;
-// failures are reported in `warning` (empty when all went well).
-std::vector<std::string> make_plots(const std::string& out_dir, const std::string& trials_csv,
-                                    const std::vector<TrialTrace>& traces, const ForwardKinematics& fk,
-                                    const std::vector<std::string>& joint_names, std::string& warning);
+// ee_path.png (only given fk) into `out_dir`, from its trials.csv and the traces, with the data
+// (plot_*.dat) and the script (plots.gp, its paths relative to the folder) beside them. Returns
+// the PNGs written; failures are reported in `warning` (empty when all went well).
+std::vector<std::string> make_plots(const std::string& out_dir, const std::vector<TrialTrace>& traces,
+                                    const ForwardKinematics& fk, const std::vector<std::string>& joint_names,
+                                    std::string& warning);
 
 }  // namespace purkinje::app

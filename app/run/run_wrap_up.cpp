@@ -5,6 +5,7 @@
 #include "run/checkpoint.hpp"
 #include "run/checkpoint_resume.hpp"
 #include "run/interrupt.hpp"
+#include "run/child_program.hpp"
 #include "run/plots.hpp"
 #include "run/run_session.hpp"
 
@@ -120,8 +121,7 @@ void RunSession::plot() {
                                    in_.task.samples_per_trial, in_.task.sample_period_s, short_names_);
   }
   std::string warning;
-  make_plots(fs::absolute(out_dir_).string(), fs::absolute(fs::path(out_dir_) / "trials.csv").string(), traces, hw_.fk,
-             short_names_, warning);
+  make_plots(out_dir_, traces, hw_.fk, short_names_, warning);
   if (!warning.empty()) std::fprintf(stderr, "purkinje: warning: %s\n", warning.c_str());
 }
 

@@ -1,4 +1,3 @@
-#include "purkinje/types/error.hpp"
 #include "run/trials_csv.hpp"
 
 #include <fcntl.h>
@@ -10,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "purkinje/types/error.hpp"
 
 namespace purkinje::app {
 

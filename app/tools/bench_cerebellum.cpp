@@ -21,11 +21,11 @@ namespace {
 int print_instruction_count(double seconds, const std::string& engine, bool json) {
   char exe[PATH_MAX] = {};
   if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) throw ResourceError("cannot find /proc/self/exe");
-  char args[128];
-  std::snprintf(args, sizeof args, " bench cerebellum --seconds %.17g --engine %s --worst-bursts 0", seconds,
-                engine.c_str());
+  char seconds_text[32];
+  std::snprintf(seconds_text, sizeof seconds_text, "%.17g", seconds);
   const auto ticks = static_cast<std::size_t>(std::lround(seconds / 0.002));
-  const cerebellar::InstructionCount n = cerebellar::count_update_instructions(std::string("'").append(exe).append("'") + args, ticks);
+  const cerebellar::InstructionCount n = cerebellar::count_update_instructions(
+      {exe, "bench", "cerebellum", "--seconds", seconds_text, "--engine", engine, "--worst-bursts", "0"}, ticks);
   if (json)
     std::printf("{\"engine\": \"%s\", \"instructions_per_tick\": %.0f, \"ticks\": %zu, \"instructions\": %llu}\n",
                 engine.c_str(), n.per_tick, n.ticks, static_cast<unsigned long long>(n.instructions));

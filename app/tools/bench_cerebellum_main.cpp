@@ -11,6 +11,7 @@
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "purkinje/types/error.hpp"
 #include "tools/cerebellum_bench.hpp"
@@ -19,7 +20,7 @@ int main(int argc, char** argv) {
   using namespace purkinje::cerebellar;
   CerebellumBenchOptions o;
   bool json = false, callgrind = false;
-  std::string passed_on;  // the options the run under valgrind repeats
+  std::vector<std::string> passed_on;  // the options the run under valgrind repeats
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--json") == 0) json = true;
     else if (std::strcmp(argv[i], "--callgrind") == 0) callgrind = true;
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
     }
     if (std::strcmp(argv[i], "--callgrind") != 0 && std::strcmp(argv[i], "--json") != 0 &&
         std::strncmp(argv[i], "--worst=", 8) != 0)
-      passed_on += std::string(" ") + argv[i];
+      passed_on.push_back(argv[i]);
   }
   try {
     if (callgrind) {
@@ -42,7 +43,9 @@ int main(int argc, char** argv) {
       if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0) throw purkinje::ResourceError("cannot find /proc/self/exe");
       // No worst-case bursts: every update() of the run is one of the counted ticks.
       const auto ticks = static_cast<std::size_t>(std::lround(o.seconds / 0.002));
-      const InstructionCount n = count_update_instructions(std::string(exe) + passed_on + " --worst=0", ticks);
+      passed_on.insert(passed_on.begin(), exe);
+      passed_on.push_back("--worst=0");
+      const InstructionCount n = count_update_instructions(passed_on, ticks);
       if (json)
         std::printf("{\"engine\": \"%s\", \"instructions_per_tick\": %.0f, \"ticks\": %zu, \"instructions\": %llu}\n",
                     o.engine == EngineKind::kFast ? "fast" : "reference", n.per_tick, n.ticks,

@@ -1,12 +1,9 @@
 #include "tools/bench_loop.hpp"
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -21,6 +18,7 @@
 #include "purkinje/types/error.hpp"
 #include "run/controller_factory.hpp"
 #include "run/json_writer.hpp"
+#include "tools/process_memory.hpp"
 #include "trial/in_process_arm.hpp"
 #include "trial/metrics_observer.hpp"
 #include "trial/trajectory.hpp"
@@ -234,9 +232,7 @@ LoopBenchFigures figures_of(const LoopBench& b, const LoopBenchRun& r) {
   f.cpu_s = 1e-6 * sum_of(r.times.tick_cpu);
   f.arm_s = 1e-6 * sum_of(r.times.arm_cpu);
   f.ctl_s = 1e-6 * sum_of(r.times.controller_cpu);
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  f.peak_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  f.peak_rss_mb = process_memory().peak_mib;
   const cerebellar::CerebellumEngine& net = *b.controller.network();
   f.spikes = net.total_spikes();
   const auto* fast = b.controller.fast_network();

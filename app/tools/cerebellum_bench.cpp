@@ -1,6 +1,5 @@
 #include "tools/cerebellum_bench.hpp"
 
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,47 +8,23 @@
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "config/config_paths.hpp"
 #include "purkinje/cerebellar/cerebellar_controller.hpp"
 #include "purkinje/cerebellar/mossy_fibre_encoder.hpp"
 #include "purkinje/cerebellar/xoshiro.hpp"
 #include "purkinje/types/error.hpp"
-
-#ifndef PURKINJE_TRAJECTORY_DIR
-#define PURKINJE_TRAJECTORY_DIR "config/trajectories"
-#endif
+#include "purkinje/types/percentile.hpp"
+#include "run/child_program.hpp"
+#include "tools/process_memory.hpp"
+#include "trial/trajectory.hpp"
 
 namespace purkinje::cerebellar {
 namespace {
 
-constexpr std::size_t kArmJoints = 7;  // Baxter's left arm; the file's column count
-
-std::vector<JointVector> read_samples(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the trajectory file");
-  std::vector<JointVector> out;
-  std::string line;
-  for (std::size_t n = 1; std::getline(in, line); ++n) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::istringstream fields(line);
-    JointVector x{};
-    std::size_t j = 0;
-    double v = 0.0;
-    while (fields >> v) {
-      if (j < kArmJoints) x[j] = v;
-      ++j;
-    }
-    if (j != kArmJoints || !fields.eof())
-      throw ConfigError(path + ":" + std::to_string(n) + ": expected " + std::to_string(kArmJoints) +
-                               " numbers (s0 s1 e0 e1 w0 w1 w2)");
-    out.push_back(x);
-  }
-  if (out.empty()) throw ConfigError(path + ": no samples");
-  return out;
-}
+constexpr std::size_t kArmJoints = app::kArmDof;  // Baxter's left arm; the trajectory files' columns
 
 double now_s(clockid_t clock) {
   timespec t{};
@@ -59,13 +34,11 @@ double now_s(clockid_t clock) {
 
 TickTimes percentiles(std::vector<double> us) {
   TickTimes t;
-  if (us.empty()) return t;
   std::sort(us.begin(), us.end());
-  const auto at = [&](double q) { return us[std::min(us.size() - 1, static_cast<std::size_t>(q * us.size()))]; };
-  t.p50_us = at(0.5);
-  t.p99_us = at(0.99);
-  t.p999_us = at(0.999);
-  t.max_us = us.back();
+  t.p50_us = percentile_of_sorted(us, 0.5);
+  t.p99_us = percentile_of_sorted(us, 0.99);
+  t.p999_us = percentile_of_sorted(us, 0.999);
+  t.max_us = percentile_of_sorted(us, 1.0);
   return t;
 }
 
@@ -207,11 +180,9 @@ void time_worst_case(CerebellarController& ctl, BenchFeed& feed, double period_s
 }  // namespace
 
 CerebellumBenchResult run_cerebellum_bench(const CerebellumBenchOptions& o) {
-  const std::string dir = PURKINJE_TRAJECTORY_DIR;
-  auto q = read_samples(o.position_file.empty() ? dir + "/horizontalCircle_1000samples_2seconds_r12_position.txt"
-                                                : o.position_file);
-  auto qdot = read_samples(o.velocity_file.empty() ? dir + "/horizontalCircle_1000samples_2seconds_r12_velocity.txt"
-                                                   : o.velocity_file);
+  const std::string circle = "trajectories/horizontalCircle_1000samples_2seconds_r12_";
+  auto q = app::load_joint_samples(o.position_file.empty() ? app::config_file(circle + "position.txt") : o.position_file, kArmJoints, 1);
+  auto qdot = app::load_joint_samples(o.velocity_file.empty() ? app::config_file(circle + "velocity.txt") : o.velocity_file, kArmJoints, 1);
   if (q.size() != qdot.size()) throw ConfigError("bench: position and velocity files differ in length");
   const ControllerConfig config = bench_config(q, qdot, o);
 
@@ -234,9 +205,7 @@ CerebellumBenchResult run_cerebellum_bench(const CerebellumBenchOptions& o) {
   r.steps = static_cast<std::size_t>(std::lround(o.seconds / config.period_s));
   time_ticks(ctl, feed, config.period_s, r);
   time_worst_case(ctl, feed, config.period_s, o.worst_case_bursts, r);
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  r.peak_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  r.peak_rss_mb = app::process_memory().peak_mib;
   return r;
 }
 
@@ -267,14 +236,16 @@ std::string to_json(const CerebellumBenchResult& r) {
   return buf;
 }
 
-InstructionCount count_update_instructions(const std::string& command, std::size_t ticks) {
+InstructionCount count_update_instructions(const std::vector<std::string>& command, std::size_t ticks) {
   char out_file[] = "/tmp/purkinje-callgrind-XXXXXX";
   const int fd = mkstemp(out_file);
   if (fd < 0) throw ResourceError("callgrind: cannot create a temporary file in /tmp");
   close(fd);
-  const std::string cmd = "valgrind --tool=callgrind --toggle-collect='purkinje::cerebellar::CerebellarController::update*' "
-                          "--callgrind-out-file=" + std::string(out_file) + " " + command + " >/dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
+  std::vector<std::string> argv = {"valgrind", "--tool=callgrind",
+                                   "--toggle-collect=purkinje::cerebellar::CerebellarController::update*",
+                                   "--callgrind-out-file=" + std::string(out_file)};
+  argv.insert(argv.end(), command.begin(), command.end());
+  const int status = app::run_program(argv, "", "/dev/null");
   std::ifstream in(out_file);
   InstructionCount count;
   count.ticks = ticks;
@@ -287,8 +258,8 @@ InstructionCount count_update_instructions(const std::string& command, std::size
     }
   std::remove(out_file);
   if (status != 0 || !found)
-    throw ResourceError("callgrind: `" + cmd + "` failed (exit " + std::to_string(status) +
-                             "; is valgrind installed? Debian: valgrind)");
+    throw ResourceError("callgrind: valgrind --tool=callgrind " + command.front() + " ... failed (exit " +
+                        std::to_string(status) + "; is valgrind installed? Debian: valgrind)");
   count.per_tick = ticks == 0 ? 0.0 : static_cast<double>(count.instructions) / static_cast<double>(ticks);
   return count;
 }

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "purkinje/cerebellar/cerebellum_engine.hpp"
 #include "purkinje/cerebellar/network_shape.hpp"
@@ -66,8 +67,8 @@ struct InstructionCount {
   std::size_t ticks = 0;
   double per_tick = 0;
 };
-// Off-RT: runs `command` (a bench that calls update() `ticks` times, no other updates) under
+// Off-RT: runs `command` (a bench that calls update() `ticks` times, no other updates; argv, no shell) under
 // valgrind --tool=callgrind; throws ResourceError when valgrind fails or is missing.
-InstructionCount count_update_instructions(const std::string& command, std::size_t ticks);
+InstructionCount count_update_instructions(const std::vector<std::string>& command, std::size_t ticks);
 
 }  // namespace purkinje::cerebellar

@@ -1,8 +1,5 @@
 #include "tools/soak.hpp"
 
-#include <sys/resource.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,6 +14,7 @@
 #include "run/json_writer.hpp"
 #include "run/run_summary.hpp"
 #include "run/run_task.hpp"
+#include "tools/process_memory.hpp"
 
 namespace purkinje::app {
 
@@ -24,7 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kMiB = 1024.0 * 1024.0;
 constexpr double kProgressEveryS = 60.0;
 // Lockstep runs the arm and the full network at a few times real time at most: the trial
 // budget only bounds what the run sizes up front, the clock ends the soak.
@@ -38,16 +35,11 @@ struct RssSample {
   double peak_rss_mib = 0.0;
 };
 
-// Resident set from /proc/self/statm (pages), peak from getrusage (KiB): no allocation in
-// the loop's path, read between trials.
 RssSample sample_rss() {
+  const ProcessMemory m = process_memory();
   RssSample s;
-  std::ifstream statm("/proc/self/statm");
-  unsigned long long size_pages = 0, resident_pages = 0;
-  if (statm >> size_pages >> resident_pages)
-    s.rss_mib = static_cast<double>(resident_pages) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / kMiB;
-  rusage usage{};
-  if (::getrusage(RUSAGE_SELF, &usage) == 0) s.peak_rss_mib = static_cast<double>(usage.ru_maxrss) * 1024.0 / kMiB;
+  s.rss_mib = m.resident_mib;
+  s.peak_rss_mib = m.peak_mib;
   return s;
 }
 

@@ -65,12 +65,4 @@ TrialResult TrialMetrics::result() const {
   return r;
 }
 
-double percentile(std::vector<double>& values, double p) {
-  if (values.empty()) return 0.0;
-  const double rank = std::ceil(std::clamp(p, 0.0, 1.0) * static_cast<double>(values.size()));
-  const std::size_t index = rank < 1.0 ? 0 : static_cast<std::size_t>(rank) - 1;
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(index), values.end());
-  return values[index];
-}
-
 }  // namespace purkinje::app

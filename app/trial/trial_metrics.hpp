@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "purkinje/types/joint_types.hpp"
+#include "purkinje/types/percentile.hpp"
 
 namespace purkinje::app {
 
@@ -55,8 +56,5 @@ class TrialMetrics {
   double torque_sq_sum_ = 0.0;
   std::vector<double> compute_us_;
 };
-
-// Nearest-rank percentile, p in [0, 1]; 0 for an empty sample. Reorders `values`.
-double percentile(std::vector<double>& values, double p);
 
 }  // namespace purkinje::app

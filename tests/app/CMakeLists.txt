@@ -33,9 +33,19 @@ gtest_discover_tests(test_app_metrics TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)
 # A run's steps in-process on the mock HAL, with the hold and position plugins.
 add_executable(test_app_run_steps run/test_run_steps.cpp)
 target_link_libraries(test_app_run_steps PRIVATE purkinje::app purkinje::hal_mock GTest::gtest_main)
+target_include_directories(test_app_run_steps PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_app_run_steps PRIVATE PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_app_run_steps purkinje_controller_hold purkinje_controller_position)
 gtest_discover_tests(test_app_run_steps TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)
+
+# gnuplot and the other programs a command starts, without a shell; a folder of any name.
+add_executable(test_app_child_program run/test_child_program.cpp)
+target_link_libraries(test_app_child_program PRIVATE purkinje::app GTest::gtest_main)
+target_include_directories(test_app_child_program PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(test_app_child_program PRIVATE
+  PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PURKINJE_PROGRAM="$<TARGET_FILE:purkinje>")
+add_dependencies(test_app_child_program purkinje purkinje_controller_position)
+gtest_discover_tests(test_app_child_program TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)
 
 # The factory plugin's model of Baxter's position mode against the paper's three figures.
 add_executable(test_app_factory_baseline test_factory_baseline.cpp)

@@ -1,4 +1,5 @@
 #include "purkinje/hal/dds_config.hpp"
+
 #include "purkinje/types/error.hpp"
 
 #include <cmath>

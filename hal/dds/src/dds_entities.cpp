@@ -1,4 +1,5 @@
 #include "dds_entities.hpp"
+
 #include "purkinje/types/error.hpp"
 
 #include <chrono>

@@ -20,6 +20,7 @@
 #include "purkinje/hal/dds_hardware.hpp"
 #include "purkinje/hal/dds_robot_endpoint.hpp"
 #include "purkinje/types/error.hpp"
+#include "purkinje/types/percentile.hpp"
 
 namespace purkinje::hal {
 namespace {
@@ -65,11 +66,6 @@ bool await_answer(const DdsRobotEndpoint& robot, std::uint64_t number, Clock::ti
   }
 }
 
-double percentile(const std::vector<double>& sorted, double fraction) {
-  const auto index = static_cast<std::size_t>(std::ceil(fraction * static_cast<double>(sorted.size()))) - 1;
-  return sorted[std::min(index, sorted.size() - 1)];
-}
-
 RoundTripResult run_robot(const DdsConfig& config, const RoundTripOptions& options) {
   DdsRobotEndpoint robot(config);
   if (!robot.wait_for_peer(10.0)) throw DdsError("dds round trip: no controller side matched within 10 s");
@@ -106,8 +102,8 @@ RoundTripResult run_robot(const DdsConfig& config, const RoundTripOptions& optio
   std::sort(round_trip_us.begin(), round_trip_us.end());
   result.samples = round_trip_us.size();
   if (!round_trip_us.empty()) {
-    result.p50_us = percentile(round_trip_us, 0.50);
-    result.p99_us = percentile(round_trip_us, 0.99);
+    result.p50_us = percentile_of_sorted(round_trip_us, 0.50);
+    result.p99_us = percentile_of_sorted(round_trip_us, 0.99);
     result.max_us = round_trip_us.back();
   }
   return result;

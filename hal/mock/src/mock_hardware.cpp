@@ -1,4 +1,5 @@
 #include "purkinje/hal/mock_hardware.hpp"
+
 #include "purkinje/types/error.hpp"
 
 #include <cmath>

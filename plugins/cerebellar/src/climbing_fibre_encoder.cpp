@@ -1,4 +1,5 @@
 #include "purkinje/cerebellar/climbing_fibre_encoder.hpp"
+
 #include "purkinje/types/error.hpp"
 
 #include <algorithm>

@@ -1,4 +1,5 @@
 #include "dcn_raster.hpp"
+
 #include "purkinje/types/error.hpp"
 
 #include <algorithm>

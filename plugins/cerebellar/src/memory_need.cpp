@@ -1,4 +1,5 @@
 #include "purkinje/cerebellar/memory_need.hpp"
+
 #include "purkinje/types/error.hpp"
 
 #include <cstdio>

@@ -1,4 +1,5 @@
 #include "purkinje/cerebellar/network_checks.hpp"
+
 #include "purkinje/types/error.hpp"
 
 #include <algorithm>

@@ -1,4 +1,5 @@
 #include "purkinje/loop/command_guard.hpp"
+
 #include "purkinje/types/error.hpp"
 
 #include <algorithm>

@@ -1,4 +1,5 @@
 #include "purkinje/loop/control_loop.hpp"
+
 #include "purkinje/types/error.hpp"
 
 #include <cerrno>

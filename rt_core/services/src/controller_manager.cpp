@@ -1,4 +1,5 @@
 #include "purkinje/services/controller_manager.hpp"
+
 #include "purkinje/types/error.hpp"
 
 #include <chrono>

@@ -1,4 +1,5 @@
 #include "purkinje/services/telemetry_logger.hpp"
+
 #include "purkinje/types/error.hpp"
 
 #include <cerrno>

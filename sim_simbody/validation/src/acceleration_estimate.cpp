@@ -1,4 +1,5 @@
 #include "purkinje/sim/acceleration_estimate.hpp"
+
 #include "purkinje/types/error.hpp"
 
 #include <algorithm>

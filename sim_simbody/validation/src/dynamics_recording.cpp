@@ -1,4 +1,5 @@
 #include "purkinje/sim/dynamics_recording.hpp"
+
 #include "purkinje/types/error.hpp"
 
 #include <algorithm>

@@ -21,6 +21,7 @@
 #include "run/run_hardware.hpp"
 #include "run/run_input.hpp"
 #include "run/run_session.hpp"
+#include "temp_dir.hpp"
 #include "trial/trajectory.hpp"
 
 namespace purkinje::app {
@@ -32,21 +33,7 @@ const std::string kCircle = std::string(PURKINJE_SOURCE_DIR) + "/config/tasks/ci
 // Baxter's joint torque limits (s0..w2), as its URDF gives them.
 const JointVector kBaxterEffortNm = {50, 50, 50, 50, 15, 15, 15};
 
-class ScratchDir {
- public:
-  ScratchDir() {
-    char name[] = "/tmp/purkinje-run-steps-XXXXXX";
-    path_ = ::mkdtemp(name);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using testing::TempDir;
 
 std::vector<std::vector<std::string>> csv_rows(const fs::path& path) {
   std::ifstream in(path);
@@ -138,7 +125,7 @@ TEST(RunSteps, ZeroTrialsIsAUsageError) {
 }
 
 TEST(RunSteps, ARunOnTheMockWritesItsTrialsScoredAgainstTheTrajectory) {
-  ScratchDir dir;
+  TempDir dir;
   const fs::path out = dir.path() / "run";
   ASSERT_EQ(run_steps(hold_on_circle(3, out)), kExitOk);
 
@@ -169,7 +156,7 @@ TEST(RunSteps, ARunOnTheMockWritesItsTrialsScoredAgainstTheTrajectory) {
 }
 
 TEST(RunSteps, AResumedRunGoesOnFromItsCheckpointWithTheSameRows) {
-  ScratchDir dir;
+  TempDir dir;
   const fs::path out = dir.path() / "run";
   EveryTwoTrials stop_after_three(3);
   RunOptions first = hold_on_circle(5, out);
@@ -201,7 +188,7 @@ TEST(RunSteps, AResumedRunGoesOnFromItsCheckpointWithTheSameRows) {
 }
 
 TEST(RunSteps, AControllerTheHalCannotRunIsAUsageErrorBeforeAnyFile) {
-  ScratchDir dir;
+  TempDir dir;
   RunOptions o = hold_on_circle(1, dir.path() / "run");
   o.controller = "position";
   try {
@@ -237,7 +224,7 @@ class FailingHardware final : public HardwareInterface {
 };
 
 TEST(RunSteps, ALoopThatStopsOnAFaultEndsTheRunWithExitOne) {
-  ScratchDir dir;
+  TempDir dir;
   const fs::path out = dir.path() / "run";
   RunInput input = read_run_input(hold_on_circle(3, out));
   hal::MockHardware mock = mock_at_start(input);
