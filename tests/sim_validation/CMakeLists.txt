@@ -4,9 +4,9 @@ if(NOT TARGET purkinje::dynamics_validation)
 endif()
 
 add_executable(sim_validation_tests
-  acceleration_estimate_test.cpp
-  dynamics_recording_test.cpp
-  dynamics_validation_test.cpp
+  test_acceleration_estimate.cpp
+  test_dynamics_recording.cpp
+  test_dynamics_validation.cpp
 )
 target_link_libraries(sim_validation_tests PRIVATE purkinje::dynamics_validation GTest::gmock GTest::gtest_main)
 target_compile_definitions(sim_validation_tests PRIVATE

@@ -1,0 +1,14 @@
+# The experiment room.
+# `experiment paper --quick` (~40 s here): every stage a child process, and the report's tables
+# checked against the stages' own trials.csv.
+add_executable(test_app_experiment test_experiment_paper.cpp)
+target_link_libraries(test_app_experiment PRIVATE GTest::gtest_main)
+target_compile_definitions(test_app_experiment PRIVATE
+  PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PURKINJE_PROGRAM="$<TARGET_FILE:purkinje>")
+add_dependencies(test_app_experiment purkinje)
+foreach(plugin cerebellar position hold)
+  if(TARGET purkinje_controller_${plugin})
+    add_dependencies(test_app_experiment purkinje_controller_${plugin})
+  endif()
+endforeach()
+gtest_discover_tests(test_app_experiment TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 600)
