@@ -43,13 +43,15 @@ if(PURKINJE_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# The plugin SDK, so a controller builds out of tree: find_package(purkinje) gives
-# purkinje::plugin_api and purkinje_add_controller_plugin (see examples/pd_gravity). The
-# program installs from app/, the plugins through purkinje_add_controller_plugin.
+# The SDK, so a controller or a HAL backend builds out of tree: find_package(purkinje) gives
+# purkinje::plugin_api, purkinje::hal_api and purkinje_add_controller_plugin (see
+# examples/pd_gravity and examples/pendulum_hal). The program installs from app/, the plugins
+# through purkinje_add_controller_plugin; nothing of the loop is installed.
 include(CMakePackageConfigHelpers)
 set(PURKINJE_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/purkinje)
-install(DIRECTORY rt_core/types/include/ rt_core/plugin_api/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS purkinje_types purkinje_plugin_api EXPORT purkinjeTargets)
+install(DIRECTORY rt_core/types/include/ rt_core/plugin_api/include/ rt_core/hal_api/include/
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS purkinje_types purkinje_plugin_api purkinje_hal_api EXPORT purkinjeTargets)
 install(EXPORT purkinjeTargets NAMESPACE purkinje:: DESTINATION ${PURKINJE_CMAKE_INSTALL_DIR})
 configure_package_config_file(cmake/purkinjeConfig.cmake.in ${PROJECT_BINARY_DIR}/purkinjeConfig.cmake
   INSTALL_DESTINATION ${PURKINJE_CMAKE_INSTALL_DIR}

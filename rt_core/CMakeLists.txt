@@ -19,6 +19,7 @@ add_library(purkinje_hal_api INTERFACE)
 target_include_directories(purkinje_hal_api INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/hal_api/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(purkinje_hal_api INTERFACE purkinje_types)
+set_target_properties(purkinje_hal_api PROPERTIES EXPORT_NAME hal_api)
 add_library(purkinje::hal_api ALIAS purkinje_hal_api)
 
 # The lock-free hand-over primitives (SPSC ring, latest-value box): header-only, no deps, so

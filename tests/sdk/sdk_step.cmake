@@ -21,32 +21,34 @@ if(STEP STREQUAL "install")
   expect_file(${INCLUDE_DIR}/purkinje/plugin_api/controller_interface.hpp)
   expect_file(${INCLUDE_DIR}/purkinje/plugin_api/parameters.hpp)
   expect_file(${INCLUDE_DIR}/purkinje/types/joint_types.hpp)
+  expect_file(${INCLUDE_DIR}/purkinje/types/error.hpp)
+  expect_file(${INCLUDE_DIR}/purkinje/hal_api/hardware_interface.hpp)
   expect_file(${CMAKE_DIR}/purkinjeConfig.cmake)
   expect_file(${CMAKE_DIR}/purkinjeConfigVersion.cmake)
   expect_file(${CMAKE_DIR}/purkinjeTargets.cmake)
   expect_file(${CMAKE_DIR}/PurkinjePlugin.cmake)
   expect_file(${PLUGIN_DIR}/libpurkinje_hold.so)
-  # The SDK is the plugin API only: the loop and the HAL stay inside the program.
-  if(EXISTS ${INCLUDE_DIR}/purkinje/loop/control_loop.hpp OR EXISTS ${INCLUDE_DIR}/purkinje/hal_api/hardware_interface.hpp)
-    message(FATAL_ERROR "sdk: rt_core internals were installed beside the plugin API in ${INCLUDE_DIR}")
+  # The SDK is the plugin and HAL APIs only: the loop and its services stay inside the program.
+  if(EXISTS ${INCLUDE_DIR}/purkinje/loop/control_loop.hpp OR EXISTS ${INCLUDE_DIR}/purkinje/services/plugin_loader.hpp)
+    message(FATAL_ERROR "sdk: rt_core internals were installed beside the APIs in ${INCLUDE_DIR}")
   endif()
 elseif(STEP STREQUAL "build_example")
-  set(build ${WORK}/pd_gravity-build)
+  set(build ${WORK}/${EXAMPLE}-build)
   file(REMOVE_RECURSE ${build})
   set(make_program)
   if(MAKE_PROGRAM)
     set(make_program -DCMAKE_MAKE_PROGRAM=${MAKE_PROGRAM})
   endif()
   # The prefix alone must be enough: no package registry, no source-tree paths.
-  run("configuring examples/pd_gravity against ${PREFIX}"
-      ${CMAKE_COMMAND} -S ${EXAMPLE_SOURCE} -B ${build} -G ${GENERATOR} ${make_program}
+  run("configuring examples/${EXAMPLE} against ${PREFIX}"
+      ${CMAKE_COMMAND} -S ${EXAMPLES}/${EXAMPLE} -B ${build} -G ${GENERATOR} ${make_program}
       -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
       -DCMAKE_CXX_FLAGS=${CXX_FLAGS} -DCMAKE_MODULE_LINKER_FLAGS=${MODULE_LINKER_FLAGS}
       -DCMAKE_PREFIX_PATH=${PREFIX} -DCMAKE_INSTALL_PREFIX=${PREFIX}
       -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_FIND_USE_SYSTEM_PACKAGE_REGISTRY=OFF)
-  run("building examples/pd_gravity" ${CMAKE_COMMAND} --build ${build})
-  run("installing examples/pd_gravity" ${CMAKE_COMMAND} --install ${build})
-  expect_file(${PLUGIN_DIR}/libpurkinje_pd_gravity.so)
+  run("building examples/${EXAMPLE}" ${CMAKE_COMMAND} --build ${build})
+  run("installing examples/${EXAMPLE}" ${CMAKE_COMMAND} --install ${build})
+  expect_file(${EXPECT})
 else()
   message(FATAL_ERROR "sdk_step.cmake: STEP: expected install or build_example, got '${STEP}'")
 endif()
