@@ -48,7 +48,7 @@ add_library(purkinje_app_run STATIC
   run/run_options.cpp
   run/run_input.cpp
   run/run_hardware.cpp
-  run/run_session.cpp
+  run/task_run.cpp
   run/run_trials.cpp
   run/run_wrap_up.cpp
   run/interrupt.cpp

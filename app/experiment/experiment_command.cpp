@@ -42,7 +42,7 @@ int experiment_paper(const ExperimentOptions& options) {
                plan.stages.size(), options.jobs, out_dir.c_str());
   const auto start = std::chrono::steady_clock::now();
   // --resume: a stage stages.csv records as ok keeps its results (an interrupted or extended
-  // experiment goes on from there); the wall time adds up over the sessions.
+  // experiment goes on from there); the wall time adds up over the invocations.
   const std::vector<StageOutcome> before =
       options.report_only || options.resume ? finished_stages(plan, out_dir) : std::vector<StageOutcome>{};
   const double wall_before_s = options.resume ? recorded_wall_s(out_dir) : 0.0;

@@ -18,7 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The paper's figures (real Baxter; ../shared/reference/cerebellar-network.md, Tables III-IV):
+// The paper's figures (real Baxter; its Tables III and IV):
 // cerebellar MAE per window, and the factory position control's.
 struct PaperRow {
   const char* task;

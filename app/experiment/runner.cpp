@@ -80,7 +80,7 @@ pid_t spawn(const std::string& program, const std::vector<std::string>& args, co
 
 class StageProgress {
  public:
-  // `kept`: trials done by an earlier session (--resume), left out of the rate.
+  // `kept`: trials done by an earlier invocation (--resume), left out of the rate.
   StageProgress(std::uint64_t total, std::uint64_t kept)
       : total_(total == 0 ? 1 : total), kept_(kept), tty_(::isatty(STDERR_FILENO) == 1) {}
   void show(std::uint64_t done, std::size_t stages_done, std::size_t stages, const std::string& running, bool force) {

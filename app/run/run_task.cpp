@@ -6,7 +6,7 @@
 #include "config/exit_code.hpp"
 #include "run/run_hardware.hpp"
 #include "run/run_input.hpp"
-#include "run/run_session.hpp"
+#include "run/task_run.hpp"
 
 namespace purkinje::app {
 
@@ -26,7 +26,7 @@ int run_task(const RunOptions& options) {
     {
       RunInput input = read_run_input(options);
       RunHardware hardware = open_hardware(input);
-      RunSession run(std::move(input), hardware);
+      TaskRun run(std::move(input), hardware);
       run.open_outputs();
       run.run_trials();
       run.finish();

@@ -3,7 +3,7 @@
 // plots into the output folder. The arm is simulated in-process or reached over DDS. Every
 // checkpoint.every_trials trials the learned state goes to checkpoint/ (checkpoint.hpp), so
 // `--resume DIR` continues a killed run from there. The steps: run_input.hpp,
-// run_hardware.hpp, run_session.hpp.
+// run_hardware.hpp, task_run.hpp.
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-// RunSession::run_trials: the start approach over DDS, then the trials one by one.
+// TaskRun::run_trials: the start approach over DDS, then the trials one by one.
 #include <sys/un.h>
 
 #include <chrono>
@@ -11,8 +11,8 @@
 #include "run/checkpoint_resume.hpp"
 #include "run/interrupt.hpp"
 #include "run/progress.hpp"
-#include "run/run_session.hpp"
 #include "run/start_approach.hpp"
+#include "run/task_run.hpp"
 
 namespace purkinje::app {
 
@@ -54,7 +54,7 @@ void schedule_switch(ControllerManager& manager, const ScheduledSwitch& s, const
 
 }  // namespace
 
-void RunSession::run_trials() {
+void TaskRun::run_trials() {
   apply_realtime();
   interrupt_ = std::make_unique<InterruptGuard>(loop_);
   std::unique_ptr<ControlChannel> channel = open_control_channel(manager_, loop_, out_dir_);
@@ -78,7 +78,7 @@ void RunSession::run_trials() {
   channel.reset();  // no request reaches the manager from here on
 }
 
-void RunSession::apply_realtime() {
+void TaskRun::apply_realtime() {
   RtOptions options;
   options.enabled = in_.options.realtime;
   rt_ = apply_rt_options(options);
@@ -88,7 +88,7 @@ void RunSession::apply_realtime() {
 
 // The loop stops on a HAL read error, so it starts only once state flows; then the arm moves
 // to the trajectory's start under a position ramp (a robot without position mode starts where it is).
-void RunSession::approach_start_pose() {
+void TaskRun::approach_start_pose() {
   if (!wait_for_dds_state()) return;
   if (!hw_.hardware->supports(CommandMode::kPosition)) {
     std::fprintf(stderr, "purkinje: warning: the robot offers no position mode: trials start where the arm is\n");
@@ -97,7 +97,7 @@ void RunSession::approach_start_pose() {
   move_to_start();
 }
 
-bool RunSession::wait_for_dds_state() {
+bool TaskRun::wait_for_dds_state() {
   const DdsFile& file = hw_.dds_file;
   const auto waited_since = std::chrono::steady_clock::now();
   bool have_state = false;
@@ -117,7 +117,7 @@ bool RunSession::wait_for_dds_state() {
   return false;
 }
 
-void RunSession::move_to_start() {
+void TaskRun::move_to_start() {
   const ApproachSettings& settings = hw_.dds_file.approach;
   JointState now;
   hw_.hardware->read(now);
@@ -142,7 +142,7 @@ void RunSession::move_to_start() {
 }
 
 // One trial; false when the run ends with it (a fault, Ctrl-C, `ctl stop`, the hooks).
-bool RunSession::run_trial(std::uint64_t trial, TrialPerturbations& previous, Progress& progress) {
+bool TaskRun::run_trial(std::uint64_t trial, TrialPerturbations& previous, Progress& progress) {
   if (manager_.stop_requested()) {
     totals_.interrupted = totals_.stopped_by_request = true;
     return false;
@@ -174,7 +174,7 @@ bool RunSession::run_trial(std::uint64_t trial, TrialPerturbations& previous, Pr
 
 // Off-RT, between trials: the arm's perturbations, the reference, the metrics, the telemetry
 // and a scheduled switch for this trial.
-void RunSession::begin_trial(std::uint64_t trial, TrialPerturbations& previous) {
+void TaskRun::begin_trial(std::uint64_t trial, TrialPerturbations& previous) {
   const TaskConfig& task = in_.task;
   if (hw_.arm) {
     const TrialPerturbations now = task.perturbations_for(trial);
@@ -188,7 +188,7 @@ void RunSession::begin_trial(std::uint64_t trial, TrialPerturbations& previous) 
     schedule_switch(manager_, *s, registered_.at(s->controller), loop_.ticks_done(), totals_);
 }
 
-void RunSession::score_trial(std::uint64_t trial, std::uint64_t overruns_before, Progress& progress) {
+void TaskRun::score_trial(std::uint64_t trial, std::uint64_t overruns_before, Progress& progress) {
   const TrialResult result = metrics_.result();
   const std::string active = manager_.active_name();
   trials_csv_->append(trial, active.empty() ? kLoopHoldName : active, result, loop_.overruns() - overruns_before);
@@ -202,7 +202,7 @@ void RunSession::score_trial(std::uint64_t trial, std::uint64_t overruns_before,
   if (every != 0 && ((trial + 1) % every == 0 || trial + 1 == in_.task.trials)) checkpoint(trial + 1);
 }
 
-void RunSession::checkpoint(std::uint64_t trials_done) {
+void TaskRun::checkpoint(std::uint64_t trials_done) {
   CheckpointProgress point;
   point.trials_done = trials_done;
   point.ticks_done = run_ticks_now();
@@ -212,7 +212,7 @@ void RunSession::checkpoint(std::uint64_t trials_done) {
   checkpoint_after_trial(out_dir_, *primary_, point, totals_);
 }
 
-std::uint64_t RunSession::run_ticks_now() const {
+std::uint64_t TaskRun::run_ticks_now() const {
   return static_cast<std::uint64_t>(static_cast<std::int64_t>(loop_.ticks_done()) + tick_offset_);
 }
 

@@ -1,13 +1,13 @@
-// RunSession::finish: what a run leaves behind once its trials are over.
+// TaskRun::finish: what a run leaves behind once its trials are over.
 #include <cstdio>
 #include <filesystem>
 
 #include "run/checkpoint.hpp"
 #include "run/checkpoint_resume.hpp"
-#include "run/interrupt.hpp"
 #include "run/child_program.hpp"
+#include "run/interrupt.hpp"
 #include "run/plots.hpp"
-#include "run/run_session.hpp"
+#include "run/task_run.hpp"
 
 namespace purkinje::app {
 
@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 }  // namespace
 
-void RunSession::finish() {
+void TaskRun::finish() {
   events_.collect(manager_, totals_);
   totals_.controllers = manager_.snapshot().loaded;
   collect_telemetry();
@@ -47,7 +47,7 @@ void RunSession::finish() {
 }
 
 // The logger stopped and its rows counted; a resumed run's rows merged into telemetry.csv.
-void RunSession::collect_telemetry() {
+void TaskRun::collect_telemetry() {
   loop_.set_telemetry(nullptr);
   if (!logger_) return;
   logger_->stop();
@@ -62,7 +62,7 @@ void RunSession::collect_telemetry() {
 }
 
 // The e-stop as summary.json records it: in the faults and the events, with its trial.
-void RunSession::record_estop() {
+void TaskRun::record_estop() {
   if (!loop_.estopped()) return;
   totals_.estopped = true;
   totals_.estop_tick = static_cast<std::uint64_t>(static_cast<std::int64_t>(loop_.estop_tick()) + tick_offset_);
@@ -79,7 +79,7 @@ void RunSession::record_estop() {
                static_cast<unsigned long long>(totals_.estop_trial), static_cast<unsigned long long>(totals_.estop_tick));
 }
 
-void RunSession::record_dds() {
+void TaskRun::record_dds() {
   const hal::DdsConfig& c = hw_.dds_file.dds;
   totals_.dds_settings = {{"config", hw_.dds_file.file},
                           {"domain_id", std::to_string(c.domain_id)},
@@ -102,13 +102,13 @@ void RunSession::record_dds() {
                           {"publish_errors", n.publish_errors}};
 }
 
-void RunSession::write_summary() {
+void TaskRun::write_summary() {
   write_file_atomically((fs::path(out_dir_) / "summary.json").string(),
                         summary_json(in_.task, in_.controller_name, primary_info_, rt_, loop_.stats(), totals_));
 }
 
 // mae.png and, from telemetry.csv's first and last trial, the joints and the end-effector path.
-void RunSession::plot() {
+void TaskRun::plot() {
   if (!gnuplot_available()) {
     std::fprintf(stderr, "purkinje: warning: gnuplot not found (Debian: gnuplot-nox); plots skipped\n");
     return;

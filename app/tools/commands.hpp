@@ -25,7 +25,7 @@ struct BenchCerebellumOptions {
 };
 int bench_cerebellum(const BenchCerebellumOptions& options);
 
-// `purkinje ctl --run DIR WORDS...`: sends one request (status, switch NAME, load PATH, stop)
+// `purkinje ctl --run DIR WORDS...`: sends one request (status, stop, estop, switch NAME, load PATH)
 // to the run whose --out folder is DIR and prints its JSON reply. Exit 0 when the reply says
 // "ok":true, 1 when it says false or no run serves DIR, 2 on a malformed request.
 int control_run(const std::string& run_dir, const std::vector<std::string>& words);

@@ -12,7 +12,7 @@ namespace purkinje::app {
 
 namespace {
 
-constexpr const char* kUsage = "expected status, stop, switch NAME or load PATH (or estop)";
+constexpr const char* kUsage = "expected status, stop, estop, switch NAME or load PATH";
 
 // The reply's verdict; the channel writes `"ok":true` or `"ok":false` first.
 bool reply_ok(const std::string& reply) { return reply.rfind("{\"ok\":true", 0) == 0; }

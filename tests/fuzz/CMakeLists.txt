@@ -38,12 +38,33 @@ if(PURKINJE_BUILD_SIM)
   find_package(console_bridge REQUIRED)
   purkinje_add_fuzzer(urdf ${PROJECT_SOURCE_DIR}/sim_simbody/src/urdf_chain.cpp)
   target_include_directories(fuzz_urdf PRIVATE ${PROJECT_SOURCE_DIR}/sim_simbody/include)
-  target_link_libraries(fuzz_urdf PRIVATE SimTKcommon urdfdom::urdfdom_model console_bridge::console_bridge)
+  target_link_libraries(fuzz_urdf PRIVATE purkinje::types SimTKcommon urdfdom::urdfdom_model console_bridge::console_bridge)
   set_target_properties(fuzz_urdf PROPERTIES CXX_STANDARD 17)  # Simbody 3.7 under C++20: see sim_simbody/
   # SimTK's Mat reads a row as a Row<> laid over its storage, which object-size flags on every
   # rotation (Mat.h:770): the check is off for this target only.
   target_compile_options(fuzz_urdf PRIVATE -fno-sanitize=object-size)
 endif()
+
+# The DDS configuration file (the app's reader and the backend's check of the wire settings).
+purkinje_add_fuzzer(dds_config ${app_src}/config/dds_config_file.cpp ${app_src}/config/yaml_reader.cpp
+  ${PROJECT_SOURCE_DIR}/hal/dds/src/dds_config.cpp)
+target_include_directories(fuzz_dds_config PRIVATE ${app_src} ${PROJECT_SOURCE_DIR}/hal/dds/include)
+target_link_libraries(fuzz_dds_config PRIVATE purkinje::types yaml-cpp)
+
+# The cerebellum's weights file (its learned state).
+purkinje_add_fuzzer(weights ${PROJECT_SOURCE_DIR}/plugins/cerebellar/src/weights_file.cpp)
+target_include_directories(fuzz_weights PRIVATE ${PROJECT_SOURCE_DIR}/plugins/cerebellar/include)
+target_link_libraries(fuzz_weights PRIVATE purkinje::types)
+
+# The run record and the checkpoint's progress record that `run --resume` reads.
+purkinje_add_fuzzer(checkpoint ${app_src}/run/checkpoint.cpp)
+target_include_directories(fuzz_checkpoint PRIVATE ${app_src})
+target_link_libraries(fuzz_checkpoint PRIVATE purkinje::types)
+
+# A recording of the real arm for validate-dynamics.
+purkinje_add_fuzzer(recording ${PROJECT_SOURCE_DIR}/sim_simbody/validation/src/dynamics_recording.cpp)
+target_include_directories(fuzz_recording PRIVATE ${PROJECT_SOURCE_DIR}/sim_simbody/validation/include)
+target_link_libraries(fuzz_recording PRIVATE purkinje::types)
 
 # The DDS backend's check of a received JointState (the generated C type, no participant).
 purkinje_add_fuzzer(dds_state ${PROJECT_SOURCE_DIR}/hal/dds/src/joint_state_matching.cpp)

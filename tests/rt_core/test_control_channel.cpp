@@ -120,7 +120,7 @@ TEST_F(ControlChannelTest, ErrorsAreOneJsonLineNamingTheProblem) {
   EXPECT_TRUE(contains(unknown, "\"ok\":false")) << unknown;
   EXPECT_TRUE(contains(unknown, "switch cerebellum: no such controller (loaded: hold, position)")) << unknown;
   const std::string verb = control_request(socket_, "jump");
-  EXPECT_TRUE(contains(verb, "unknown request 'jump': expected status, switch NAME, load PATH or stop")) << verb;
+  EXPECT_TRUE(contains(verb, "unknown request 'jump': expected status, stop, estop, switch NAME or load PATH")) << verb;
   const std::string load = control_request(socket_, "load /nowhere/libpurkinje_x.so");
   EXPECT_TRUE(contains(load, "takes no plugins while it runs")) << load;
   EXPECT_EQ(unknown.find('\n'), std::string::npos);

@@ -174,7 +174,7 @@ TEST_F(EStopChannel, AChannelWithoutALoopRefusesIt) {
   ControlChannel channel(manager_, socket_);
   EXPECT_EQ(control_request(socket_, "estop"), "{\"ok\":false,\"error\":\"estop: this channel has no loop to stop\"}");
   EXPECT_EQ(control_request(socket_, "estop now"),
-            "{\"ok\":false,\"error\":\"unknown request 'estop now': expected status, switch NAME, load PATH or stop (or estop)\"}");
+            "{\"ok\":false,\"error\":\"unknown request 'estop now': expected status, stop, estop, switch NAME or load PATH\"}");
 }
 
 }  // namespace

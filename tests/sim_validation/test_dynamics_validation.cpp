@@ -139,7 +139,7 @@ TEST_F(SyntheticRecording, WithTheSpringEveryJointMatchesWithinTheEstimateError)
   for (std::size_t j = 0; j < 7; ++j) {
     EXPECT_LE(report.with_corrections[j].rms_nm, bound * dynamic_rms_nm(j)) << report.joints[j];
   }
-  // The acceptance: S1 recovered to within 2% of its recorded RMS.
+  // With the fitted corrections S1 comes within 2 % of its recorded RMS.
   EXPECT_LT(report.with_corrections[1].rms_pct, 2.0);
 }
 

@@ -227,7 +227,7 @@ std::string ControlChannel::handle(const std::string& line) {
   } catch (const std::exception& e) {
     return error_reply(e.what());
   }
-  return error_reply("unknown request '" + text + "': expected status, switch NAME, load PATH or stop (or estop)");
+  return error_reply("unknown request '" + text + "': expected status, stop, estop, switch NAME or load PATH");
 }
 
 std::string control_request(const std::string& socket_path, const std::string& line) {

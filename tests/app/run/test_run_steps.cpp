@@ -1,4 +1,4 @@
-// A run's steps called one by one in this process, on the mock HAL (run_session.hpp): what each
+// A run's steps called one by one in this process, on the mock HAL (task_run.hpp): what each
 // step makes of the options, the files the trials write, a resume from a checkpoint, and the
 // exit code each way a run can end. The controller is `hold` (torque mode): on the mock a
 // torque command moves nothing (it becomes the measured effort), so the arm stays at the start
@@ -20,7 +20,7 @@
 #include "purkinje/types/error.hpp"
 #include "run/run_hardware.hpp"
 #include "run/run_input.hpp"
-#include "run/run_session.hpp"
+#include "run/task_run.hpp"
 #include "temp_dir.hpp"
 #include "trial/trajectory.hpp"
 
@@ -91,7 +91,7 @@ int run_steps(const RunOptions& options, std::vector<CommandMode> modes = {Comma
   RunInput input = read_run_input(options);
   hal::MockHardware mock = mock_at_start(input, std::move(modes));
   RunHardware hardware = given_hardware(mock);
-  RunSession run(std::move(input), hardware);
+  TaskRun run(std::move(input), hardware);
   run.open_outputs();
   run.run_trials();
   run.finish();
@@ -230,7 +230,7 @@ TEST(RunSteps, ALoopThatStopsOnAFaultEndsTheRunWithExitOne) {
   hal::MockHardware mock = mock_at_start(input);
   FailingHardware failing(mock, input.task.samples_per_trial + input.task.samples_per_trial / 2);
   RunHardware hardware = given_hardware(failing);
-  RunSession run(std::move(input), hardware);
+  TaskRun run(std::move(input), hardware);
   run.open_outputs();
   run.run_trials();
   run.finish();

@@ -7,7 +7,7 @@
 // (trial-to-trial scatter ~0.005 rad), the first trial back (35) 0.131 rad and trials 36-40
 // 0.132 rad. The hand-over is bumpless: after position mode the cerebellum's 50 ms efferent line
 // starts from the torque the springs carry, not from zero; a cerebellum that lost its weights
-// would score as from scratch. Hence, as the issue asks, the first trial back and the five after
+// would score as from scratch. Hence the first trial back and the five after
 // it are no worse than the last five before the swap away.
 #include <gtest/gtest.h>
 

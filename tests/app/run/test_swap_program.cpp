@@ -113,7 +113,7 @@ TEST(SwapProgram, CtlWithoutARunIsOneLineAndFails) {
   const auto bad = run_program("ctl --run '" + dir.path().string() + "' jump", dir);
   EXPECT_EQ(bad.exit_code, 2);
   ASSERT_EQ(bad.err_lines.size(), 1u) << joined(bad.err_lines);
-  EXPECT_NE(bad.err_lines[0].find("expected status, stop, switch NAME or load PATH"), std::string::npos);
+  EXPECT_NE(bad.err_lines[0].find("expected status, stop, estop, switch NAME or load PATH"), std::string::npos);
 }
 
 // ctl against a running run: status names the active controller, a switch takes over, a bad

@@ -1,5 +1,5 @@
 # The tools room.
-# `bench cerebellum` and `bench loop` --json (0.2 s each, full network): issue 6's keys.
+# `bench cerebellum` and `bench loop` --json (0.2 s each, full network): the keys app/README.md lists.
 add_executable(test_app_bench_program test_bench.cpp)
 target_link_libraries(test_app_bench_program PRIVATE GTest::gtest_main)
 target_compile_definitions(test_app_bench_program PRIVATE

@@ -1,5 +1,5 @@
 // `purkinje bench cerebellum` and `purkinje bench loop` with --json: one JSON object holding the
-// keys issue 6 lists, with numbers that are consistent with each other and with the network
+// keys app/README.md lists, with numbers that are consistent with each other and with the network
 // (no timing thresholds: speed lives in the bench output, not in tests).
 #include <gtest/gtest.h>
 
@@ -55,8 +55,8 @@ bool one_json_object(const std::string& text) {
   return depth == 0 && !in_string;
 }
 
-// The keys both benches share (issue 6, "How to measure"), and the relations they must hold.
-void expect_issue_keys(const std::string& json) {
+// The keys both benches share (app/README.md, "Commands"), and the relations they must hold.
+void expect_shared_keys(const std::string& json) {
   for (const char* key : {"rt_factor", "tick_us_p50", "tick_us_p99", "tick_us_p999", "tick_us_max", "peak_rss_mb"})
     ASSERT_TRUE(json_number(json, key).has_value()) << key << " missing in " << json;
   const double rt = *json_number(json, "rt_factor");
@@ -85,7 +85,7 @@ TEST(BenchProgram, CerebellumJsonHasTheIssueKeysWithConsistentNumbers) {
   const Result r = purkinje::app::testing::run_program("bench cerebellum --seconds 0.2 --json", dir);
   ASSERT_EQ(r.exit_code, 0) << joined(r.err_lines);
   ASSERT_TRUE(one_json_object(r.out)) << r.out;
-  expect_issue_keys(r.out);
+  expect_shared_keys(r.out);
   // 0.2 s at 2 ms per tick.
   EXPECT_EQ(json_number(r.out, "steps", "config"), 100.0) << r.out;
   EXPECT_EQ(json_number(r.out, "gc", "config"), 60000.0) << r.out;  // the paper's network
@@ -100,7 +100,7 @@ TEST(BenchProgram, LoopJsonHasTheIssueKeysAndTheSplitAddsUp) {
   const Result r = purkinje::app::testing::run_program("bench loop --seconds 0.2 --json", dir);
   ASSERT_EQ(r.exit_code, 0) << joined(r.err_lines);
   ASSERT_TRUE(one_json_object(r.out)) << r.out;
-  expect_issue_keys(r.out);
+  expect_shared_keys(r.out);
   EXPECT_EQ(json_number(r.out, "ticks", "config"), 100.0) << r.out;
   const auto rt = json_number(r.out, "rt_factor"), rt_ctl = json_number(r.out, "rt_factor_controller");
   const auto rt_arm = json_number(r.out, "rt_factor_arm"), share = json_number(r.out, "arm_share", "split_cpu_us");

@@ -1,5 +1,5 @@
 // Every number of the spiking network, defaulting to the paper (Table I, eqs. 8-17) and the
-// authors' published neuron files (see /work/shared/reference/cerebellar-network.md).
+// authors' published neuron files (EDLUT's model files of the paper's network).
 #pragma once
 
 #include <cstddef>

@@ -4,7 +4,7 @@
 //
 //   RunInput input = read_run_input(options);       // run_input.hpp
 //   RunHardware hardware = open_hardware(input);    // run_hardware.hpp
-//   RunSession run(std::move(input), hardware);     // controllers registered, loop ready
+//   TaskRun run(std::move(input), hardware);     // controllers registered, loop ready
 //   run.open_outputs();                             // --out folder, run record, trials.csv, telemetry
 //   run.run_trials();                               // the start approach (DDS), the trials, checkpoints
 //   run.finish();                                   // summary.json, controller_state.bin, plots
@@ -38,16 +38,16 @@ namespace purkinje::app {
 class InterruptGuard;
 class Progress;
 
-class RunSession {
+class TaskRun {
  public:
   // Loads, configures and registers the task's controllers (its controller, fallback and
-  // scheduled switches) on a loop over `hardware`, which must outlive the session; on
+  // scheduled switches) on a loop over `hardware`, which must outlive the run; on
   // --resume restores the checkpoint's learned state. Throws ConfigError, SwitchError,
   // CheckpointError ("--resume: ...").
-  RunSession(RunInput input, RunHardware& hardware);
-  ~RunSession();
-  RunSession(const RunSession&) = delete;
-  RunSession& operator=(const RunSession&) = delete;
+  TaskRun(RunInput input, RunHardware& hardware);
+  ~TaskRun();
+  TaskRun(const TaskRun&) = delete;
+  TaskRun& operator=(const TaskRun&) = delete;
 
   // The output folder (created), the run record (a fresh run), trials.csv (resumed: cut back
   // to the checkpoint) and the telemetry logger. Throws ResourceError, CheckpointError.

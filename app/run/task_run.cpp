@@ -1,4 +1,4 @@
-#include "run/run_session.hpp"
+#include "run/task_run.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -30,7 +30,7 @@ std::size_t aligned_delay_samples(const TaskConfig& task) {
 
 }  // namespace
 
-RunSession::RunSession(RunInput input, RunHardware& hardware)
+TaskRun::TaskRun(RunInput input, RunHardware& hardware)
     : in_(std::move(input)),
       hw_(hardware),
       reference_(in_.trajectory, in_.segments),
@@ -48,11 +48,11 @@ RunSession::RunSession(RunInput input, RunHardware& hardware)
   if (in_.resume) restore_state();
 }
 
-RunSession::~RunSession() = default;
+TaskRun::~TaskRun() = default;
 
 // The controllers a task names, loaded, configured and registered before the loop starts, so
 // a switch only hands over.
-void RunSession::register_controllers() {
+void TaskRun::register_controllers() {
   const TaskConfig& task = in_.task;
   try {
     register_controller(in_.controller_name, "");
@@ -79,7 +79,7 @@ void RunSession::register_controllers() {
   }
 }
 
-void RunSession::register_controller(const std::string& spec, const std::string& where) {
+void TaskRun::register_controller(const std::string& spec, const std::string& where) {
   if (registered_.count(spec) != 0) return;
   LoadedController plugin = [&] {
     try {
@@ -94,7 +94,7 @@ void RunSession::register_controller(const std::string& spec, const std::string&
   registered_[spec] = manager_.find(name) != nullptr ? name : manager_.add(std::move(plugin));
 }
 
-void RunSession::set_fallback() {
+void TaskRun::set_fallback() {
   const TaskConfig& task = in_.task;
   const auto fallback = registered_.find(task.fallback);
   if (fallback == registered_.end()) return;
@@ -108,7 +108,7 @@ void RunSession::set_fallback() {
   }
 }
 
-void RunSession::restore_state() {
+void TaskRun::restore_state() {
   try {
     const std::uint64_t restored = restore_controller_state(in_.options.resume_dir, in_.resume->progress, *primary_);
     if (!in_.resume->progress.state_file.empty()) totals_.restored_state_fnv = hex64(restored);
@@ -118,7 +118,7 @@ void RunSession::restore_state() {
   }
 }
 
-void RunSession::open_outputs() {
+void TaskRun::open_outputs() {
   const RunOptions& o = in_.options;
   const TaskConfig& task = in_.task;
   out_dir_ = o.out_dir.empty() ? "runs/" + task.name + "-" + in_.controller_name + "-" + timestamp() : o.out_dir;
@@ -144,7 +144,7 @@ void RunSession::open_outputs() {
   open_telemetry();
 }
 
-void RunSession::init_totals() {
+void TaskRun::init_totals() {
   const TaskConfig& task = in_.task;
   totals_.trials_requested = task.trials;
   totals_.telemetry_mode = to_string(in_.options.telemetry);
@@ -159,7 +159,7 @@ void RunSession::init_totals() {
   totals_.resumed_at_trial = in_.first_trial;
 }
 
-void RunSession::open_telemetry() {
+void TaskRun::open_telemetry() {
   ring_ = std::make_unique<TelemetryRing>();
   if (in_.options.telemetry == TelemetryMode::kNone) return;
   // A resumed run's rows join telemetry.csv at its end, shifted to the whole run's ticks.
@@ -168,7 +168,7 @@ void RunSession::open_telemetry() {
   logger_->start();
 }
 
-int RunSession::exit_code() const {
+int TaskRun::exit_code() const {
   if (!totals_.error.empty()) return kExitFailure;
   // A `ctl stop` is the user's wish, not an interruption: the run ends as it should.
   return totals_.interrupted && !totals_.stopped_by_request ? kExitInterrupted : kExitOk;

@@ -1,0 +1,2 @@
+domain_id: [0
+state_topic: {
