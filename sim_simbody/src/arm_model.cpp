@@ -1,5 +1,6 @@
 #include "purkinje/sim/arm_model.hpp"
 
+#include <array>
 #include <stdexcept>
 
 #include "simbody_chain.hpp"
@@ -22,6 +23,8 @@ struct ArmModel::Impl {
   mutable SimTK::Vector udot;
   mutable SimTK::Vector residual;
   mutable SimTK::Vector_<SpatialVec> body_forces;
+  // Each pin's frames as add_chain builds them: F in the parent link, the link in M.
+  std::array<SimTK::Transform, kMaxJoints> X_PF, X_MB;
 
   Impl(const Chain& c, const AssistSpring& a) : chain(c), assist(a) {
     if (chain.joints.empty() || chain.joints.size() > kMaxJoints) {
@@ -38,6 +41,10 @@ struct ArmModel::Impl {
       }
     }
     links = detail::add_chain(matter, chain);
+    for (std::size_t i = 0; i < chain.joints.size(); ++i) {
+      X_PF[i] = detail::joint_inboard_frame(chain.joints[i]);
+      X_MB[i] = ~detail::joint_outboard_frame(chain.joints[i]);
+    }
     system.realizeTopology();
     state = system.getDefaultState();
     const int nu = state.getNU();
@@ -99,18 +106,31 @@ JointVector ArmModel::inverse_dynamics_nm(const JointVector& q_rad, const JointV
   return tau;
 }
 
+// Closed form on the chain's own frames, no Simbody realization: the holding torque is asked
+// for at every PID tick of POSITION mode, where a Position realization and the inverse-dynamics
+// pass cost more than an evaluation of the whole arm. G_i = -a_i . sum_{b >= i} (c_b - p_i) x m_b g
+// over the links outboard of joint i (axis a_i through p_i, mass centres c_b), base frame.
 JointVector ArmModel::gravity_torque_nm(const JointVector& q_rad) const {
-  Impl& m = *impl_;
-  m.set_q(q_rad);
-  m.set_u(JointVector{});
-  m.system.realize(m.state, SimTK::Stage::Velocity);
-  m.fill_gravity_forces();
-  m.mobility_forces.setToZero();
-  m.udot.setToZero();
-  m.matter.calcResidualForceIgnoringConstraints(m.state, m.mobility_forces, m.body_forces, m.udot,
-                                                m.residual);
+  const Impl& m = *impl_;
+  const std::size_t n = m.dof();
+  std::array<Vec3, kMaxJoints> axis, point, com;
+  SimTK::Transform X_GP;  // the parent link in the base frame
+  for (std::size_t i = 0; i < n; ++i) {
+    const SimTK::Transform X_GF = X_GP * m.X_PF[i];
+    axis[i] = X_GF.R().z().asVec3();
+    point[i] = X_GF.p();
+    const SimTK::Transform X_GB = X_GF * SimTK::Transform(SimTK::Rotation(q_rad[i], SimTK::ZAxis)) * m.X_MB[i];
+    com[i] = X_GB * detail::to_vec3(m.chain.joints[i].lumped.com_m);
+    X_GP = X_GB;
+  }
   JointVector tau{};
-  for (std::size_t i = 0; i < m.dof(); ++i) tau[i] = m.residual[static_cast<int>(i)];
+  Vec3 weight_n(0.0), moment_nm(0.0);  // of the links outboard, about the base origin
+  for (std::size_t i = n; i-- > 0;) {
+    const Vec3 w(0.0, 0.0, -kGravity_m_s2 * m.chain.joints[i].lumped.mass_kg);
+    weight_n += w;
+    moment_nm += SimTK::cross(com[i], w);
+    tau[i] = -SimTK::dot(axis[i], moment_nm - SimTK::cross(point[i], weight_n));
+  }
   return tau;
 }
 
