@@ -17,6 +17,9 @@ add_library(purkinje_sim_simbody STATIC
   src/simbody_chain.cpp
   src/arm_model.cpp
   src/sea_force.cpp
+  src/sea_w_matrix.cpp
+  src/arm_integrator.cpp
+  src/ros2_integrator.cpp
   src/simbody_arm.cpp
   src/sim_bench.cpp
 )

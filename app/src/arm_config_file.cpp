@@ -51,6 +51,7 @@ sim::ArmConfig load_arm_config(const std::string& path) {
     arm.s1_assist.slope_nm_per_rad = spring->number("slope_nm_per_rad", arm.s1_assist.slope_nm_per_rad, -1e3, 1e3);
     spring->reject_unknown_keys();
   }
+  arm.integrator = root.choice("integrator", {"ros2", "rk_merson", "semi_explicit_euler2"}, arm.integrator);
   arm.integrator_accuracy = root.number("integrator_accuracy", arm.integrator_accuracy, 1e-12, 1e-1);
   arm.integrator_max_step_s = root.number("integrator_max_step_s", arm.integrator_max_step_s, 1e-6, 1.0);
   root.reject_unknown_keys();

@@ -35,8 +35,13 @@ s1_assist_spring:
   offset_nm: 37.3
   slope_nm_per_rad: 24.3
 
-# Simbody integrator accuracy (relative). The step is capped because the hand on its SEA
-# damper is a stiff mode (about -2,900/s): uncapped, RK-Merson finds its stability edge near
-# 1.2 ms by failing 13 % of its steps; at 1 ms it takes exactly two steps a period, none failed.
-integrator_accuracy: 1.0e-4
-integrator_max_step_s: 1.0e-3
+# Integration (sim_simbody/README.md). ros2: a Rosenbrock-W step, linearly implicit in the SEA
+# springs and dampers, so the stiff hand mode (the hand on its SEA damper, about -2,900/s) no
+# longer caps the step: one step of two evaluations per hold of the command (2 ms; 1 ms in
+# position mode, the PID's rate), split only when its error estimate exceeds the accuracy.
+# Against a converged run, 2 s of `bench sim`'s motion: within 2e-5 rad (torque mode) and
+# 4e-7 rad (position mode); RK-Merson capped at 1 ms (rk_merson, 1e-4, 1e-3) within 2e-8 and
+# 3e-7 rad, at 10 evaluations a period against 2 and 4 (tests/sim/integration_accuracy_test.cpp).
+integrator: ros2
+integrator_accuracy: 1.0e-3
+integrator_max_step_s: 2.0e-3

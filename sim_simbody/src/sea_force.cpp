@@ -87,6 +87,26 @@ void ArmBodies::index_coordinates(const SimTK::SimbodyMatterSubsystem& matter, c
   }
 }
 
+std::array<StiffJoint, kMaxJoints> stiff_joints(const ActuatorInputs& in, const ArmBodies& bodies,
+                                                const SimTK::State& s) {
+  std::array<StiffJoint, kMaxJoints> joints{};
+  const int q0 = s.getQStart(bodies.matter_index), u0 = s.getUStart(bodies.matter_index);
+  const int z0 = s.getZStart() + s.getZStart(bodies.force_index);
+  for (std::size_t j = 0; j < in.dof; ++j) {
+    StiffJoint& jt = joints[j];
+    jt.q = q0 + bodies.link_qu[j];
+    jt.mobility = u0 + bodies.link_qu[j];
+    jt.link_damping_nms_per_rad = in.link_damping_nms_per_rad[j];
+    if (static_cast<int>(j) == in.assist_index) jt.assist_slope_nm_per_rad = in.assist.slope_nm_per_rad;
+    if (!in.has_rotor(j)) continue;
+    jt.rotor = z0 + bodies.rotor_z[j];
+    jt.stiffness_nm_per_rad = in.sea[j].stiffness_nm_per_rad;
+    jt.damping_nms_per_rad = in.sea[j].damping_nms_per_rad;
+    jt.rotor_inertia_kgm2 = in.sea[j].rotor_inertia_kgm2;
+  }
+  return joints;
+}
+
 void SeaForce::realizeTopology(SimTK::State& s) const {
   int count = 0;
   for (std::size_t j = 0; j < in_->dof; ++j) {

@@ -14,6 +14,7 @@
 
 #include "purkinje/types/joint_types.hpp"
 #include "purkinje/sim/arm_config.hpp"
+#include "sea_w_matrix.hpp"
 
 namespace purkinje::sim::detail {
 
@@ -66,6 +67,12 @@ SimTK::Vec3 block_force_n(const ActuatorInputs& in, const ArmBodies& bodies, con
 
 // The guiding hand's pull on the end effector, only inside its window; needs Stage::Velocity.
 SimTK::Vec3 guide_pull_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s);
+
+// The linear terms of SeaForce::calcForce that make the arm stiff (SEA spring and damper, link
+// damping, the assist slope) at their indices in the system's y = (q, u, z), for the W matrix
+// of the Rosenbrock-W step. Keep in step with calcForce.
+std::array<StiffJoint, kMaxJoints> stiff_joints(const ActuatorInputs& in, const ArmBodies& bodies,
+                                                const SimTK::State& s);
 
 // The rotors' kinetic energy, which Simbody's system energy does not hold (they are z states).
 double rotor_kinetic_energy_j(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s);

@@ -6,6 +6,7 @@
 
 #include <Simbody.h>
 
+#include "arm_integrator.hpp"
 #include "sea_force.hpp"
 #include "simbody_chain.hpp"
 
@@ -34,7 +35,7 @@ struct Plant {
   SimTK::GeneralForceSubsystem forces{system};
   detail::ArmBodies bodies;
   std::optional<SimTK::MobilizedBody::Ball> payload;
-  std::unique_ptr<SimTK::Integrator> integrator;
+  std::unique_ptr<detail::ArmIntegrator> integrator;
 
   Plant(const Chain& chain, const detail::ActuatorInputs& inputs, const std::optional<Payload>& pay,
         const ArmConfig& config) {
@@ -49,20 +50,22 @@ struct Plant {
     SimTK::Force::Custom(forces, new detail::SeaForce(&inputs, &bodies, &forces));
     system.realizeTopology();
     bodies.index_coordinates(matter, system.getDefaultState());
-    // RK-Merson: at tight accuracy it holds energy where SemiExplicitEuler2 drifts and
-    // crawls (measured on the SEA pendulum: 20x faster at 1e-6, drift 1e-5 vs 4e-4).
-    if (config.integrator == "semi_explicit_euler2") {
-      integrator = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
-    } else {
-      integrator = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
-    }
-    integrator->setAccuracy(config.integrator_accuracy);
-    integrator->setMaximumStepSize(config.integrator_max_step_s);
-    // Steps end exactly on each control boundary: no interpolated states, none past it.
-    integrator->setAllowInterpolation(false);
+    integrator = detail::make_arm_integrator(system, config, stiff_layout(inputs));
   }
 
-  const SimTK::State& state() const { return integrator->getState(); }
+  // What the Rosenbrock-W step holds implicitly: SeaForce's linear terms, and a payload's quaternion.
+  detail::StiffLayout stiff_layout(const detail::ActuatorInputs& inputs) const {
+    const SimTK::State& s = system.getDefaultState();
+    detail::StiffLayout layout;
+    layout.n_joints = inputs.dof;
+    layout.joints = detail::stiff_joints(inputs, bodies, s);
+    if (payload && payload->getNumQ(s) == 4) {
+      layout.quaternion_q = s.getQStart(bodies.matter_index) + payload->getFirstQIndex(s);
+    }
+    return layout;
+  }
+
+  const SimTK::State& state() const { return integrator->state(); }
 };
 
 struct SimbodyArm::Impl {
@@ -109,8 +112,8 @@ struct SimbodyArm::Impl {
     if (!(config.integrator_max_step_s > 0.0)) {
       throw std::invalid_argument("ArmConfig.integrator_max_step_s must be > 0 s");
     }
-    if (config.integrator != "rk_merson" && config.integrator != "semi_explicit_euler2") {
-      throw std::invalid_argument("ArmConfig.integrator must be \"rk_merson\" or \"semi_explicit_euler2\", got \"" +
+    if (config.integrator != "ros2" && config.integrator != "rk_merson" && config.integrator != "semi_explicit_euler2") {
+      throw std::invalid_argument("ArmConfig.integrator must be \"ros2\", \"rk_merson\" or \"semi_explicit_euler2\", got \"" +
                                   config.integrator + "\"");
     }
     const double substeps = config.control_period_s * config.position_loop_rate_hz;
@@ -221,18 +224,7 @@ struct SimbodyArm::Impl {
   }
 
   // Holds the motor torques over one sub-period and integrates exactly to its end.
-  void step(double boundary_s) {
-    SimTK::Integrator& integ = *plant->integrator;
-    // The inputs (torque, perturbations) live outside the State, so Simbody cannot see them
-    // change: drop whatever was realized with the old ones (after reset() the whole
-    // derivative) and restart the method. The set_* calls rely on this.
-    integ.getState().invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
-    integ.reinitialize(SimTK::Stage::Dynamics, false);
-    while (integ.getTime() < boundary_s) {
-      const auto status = integ.stepTo(boundary_s);
-      if (status == SimTK::Integrator::EndOfSimulation) break;
-    }
-  }
+  void step(double boundary_s) { plant->integrator->step_to(boundary_s); }
 
   double saturate(std::size_t j, double torque_nm) const {
     return std::clamp(torque_nm, -effort_limit_nm[j], effort_limit_nm[j]);
@@ -405,7 +397,7 @@ double SimbodyArm::mechanical_energy_j() const {
 }
 
 std::uint64_t SimbodyArm::realizations() const noexcept {
-  return static_cast<std::uint64_t>(impl_->plant->integrator->getNumRealizations());
+  return impl_->plant->integrator->realizations();
 }
 
 const ArmModel& SimbodyArm::model() const noexcept { return impl_->model; }

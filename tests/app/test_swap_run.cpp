@@ -1,7 +1,7 @@
 // Swapping controllers during lockstep runs of the circle, in-process, composed as the app
 // composes a run (ControllerFactory, ControllerManager, the task's reference):
 // - on the mock HAL with the cerebellum at FULL size (the Simbody backend's write() allocates
-//   inside Simbody's integrator, ~170 allocations a step, so it cannot show a zero): 100 swaps
+//   inside Simbody, a few allocations an evaluation, so it cannot show a zero): 100 swaps
 //   cerebellar <-> position, plus hold, allocate nothing on the loop thread;
 // - on the Simbody arm: every torque step, at a switch or not, stays within the guard's bound
 //   (rate x period) and no switch faults, with the real arm's measured torque after position mode.

@@ -77,7 +77,8 @@ TEST(TaskConfig, CircleReadsThePapersSetUp) {
   EXPECT_FALSE(task.arm.gravity_compensation_in_torque_mode);
   EXPECT_TRUE(task.arm.s1_assist.enabled);
   EXPECT_EQ(task.arm.control_period_s, 0.002);
-  EXPECT_EQ(task.arm.integrator_max_step_s, 1e-3);
+  EXPECT_EQ(task.arm.integrator, "ros2");
+  EXPECT_EQ(task.arm.integrator_max_step_s, 2e-3);
 }
 
 TEST(TaskConfig, SwitchingDefaultsAreHoldAndLibfrankasTorqueRate) {
@@ -381,8 +382,13 @@ TEST(TaskConfigBadInput, ArmFileWithTheWrongNumberOfSpringsIsNamed) {
 }
 
 TEST(TaskConfigBadInput, ArmFileWithANonPositiveStepCapIsNamed) {
-  expect_arm_file_error("integrator_max_step_s: 1.0e-3", "integrator_max_step_s: 0", 24,
+  expect_arm_file_error("integrator_max_step_s: 2.0e-3", "integrator_max_step_s: 0", 24,
                         "integrator_max_step_s: expected a number in [1e-06, 1], got '0'");
+}
+
+TEST(TaskConfigBadInput, ArmFileWithAnUnknownIntegratorListsTheChoices) {
+  expect_arm_file_error("integrator: ros2", "integrator: euler", 13,
+                        "integrator: expected one of ros2, rk_merson, semi_explicit_euler2, got 'euler'");
 }
 
 TEST(TaskConfigBadInput, ArmFileWithAUrdfNameTooLongForTheOsIsNamed) {

@@ -8,7 +8,8 @@ target_compile_definitions(purkinje_sim_model_tests PRIVATE ${PURKINJE_SIM_TEST_
 gtest_discover_tests(purkinje_sim_model_tests TEST_PREFIX "sim." DISCOVERY_TIMEOUT 60)
 
 add_executable(purkinje_sim_arm_tests pendulum_test.cpp sea_test.cpp position_control_test.cpp
-  lockstep_test.cpp perturbation_test.cpp)
+  lockstep_test.cpp perturbation_test.cpp ros2_integrator_test.cpp sea_w_matrix_test.cpp integration_accuracy_test.cpp)
+target_include_directories(purkinje_sim_arm_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim_simbody/src)
 target_link_libraries(purkinje_sim_arm_tests PRIVATE purkinje::sim_simbody purkinje_test_alloc_guard
   GTest::gtest_main)
 target_compile_definitions(purkinje_sim_arm_tests PRIVATE ${PURKINJE_SIM_TEST_DEFS})

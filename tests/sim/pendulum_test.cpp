@@ -81,7 +81,6 @@ TEST(Pendulum, FirstPeriodAfterResetIntegratesTheCommandedTorque) {
 TEST(Pendulum, SeaPendulumConservesEnergyWithoutDamping) {
   ArmConfig c = test::pendulum_config(test::write_urdf("pend_energy.urdf", test::pendulum_urdf({kM, kL, 0.0, 50.0})));
   c.sea = {SeaParams{843.0, 0.05, 0.0}};  // Baxter shoulder spring, no damper
-  c.integrator_accuracy = 1e-6;
   SimbodyArm arm(c);
   JointVector q{};
   q[0] = 1.0;
@@ -95,7 +94,9 @@ TEST(Pendulum, SeaPendulumConservesEnergyWithoutDamping) {
     ASSERT_TRUE(arm.write(zero));
     worst = std::max(worst, std::abs(arm.mechanical_energy_j() - e0));
   }
-  // Energy scale m g L = 4.9 J; at accuracy 1e-6 the drift stays below 1e-4 of it.
+  // Energy scale m g L = 4.9 J; the default integration keeps the drift below 1e-4 of it
+  // (measured 2.1e-4 J: ROS2's L-stable step damps the undamped 21 Hz rotor mode slightly;
+  // 2.6e-7 J with RK-Merson at 1e-4).
   EXPECT_LT(worst, 1e-4 * kM * kGravity_m_s2 * kL) << "drift " << worst << " J";
   // The swing moved: it was not a trivially still state.
   JointState s;

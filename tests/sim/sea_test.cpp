@@ -68,7 +68,7 @@ TEST(Sea, BaxterHeldByTheModelsHoldingTorqueStaysPut) {
   for (std::size_t j = 0; j < 7; ++j) EXPECT_NEAR(s.effort_nm[j], hold[j], 1e-9);
   for (int i = 0; i < 500; ++i) ASSERT_TRUE(arm.write(torque_command(7, hold)));  // 1 s
   arm.read(s);
-  // Integrator error only (accuracy 1e-4): far below the 0.1 rad a drop would show.
+  // Integrator error only: far below the 0.1 rad a drop would show.
   for (std::size_t j = 0; j < 7; ++j) EXPECT_NEAR(s.position_rad[j], pose[j], 1e-3) << j;
 }
 

@@ -64,11 +64,15 @@ struct ArmConfig {
   AssistSpring s1_assist;
   std::vector<double> initial_position_rad;   // empty = zero pose
   double control_period_s = 0.002;
-  double integrator_accuracy = 1e-4;
-  // The stiffest mode (the hand on its SEA damper, about -2,900/s) sits at RK-Merson's
-  // stability edge near 1.2 ms: capped at 1 ms no step is rejected (measured: 13 % were).
-  double integrator_max_step_s = 1e-3;
-  std::string integrator = "rk_merson";  // or "semi_explicit_euler2"
+  // "ros2": a Rosenbrock-W step implicit in the SEA springs and dampers (sim_simbody/README.md),
+  // one step of two evaluations per hold of the command. "rk_merson" (the scheme before, with
+  // accuracy 1e-4 and steps capped at 1 ms: the stiff hand mode, about -2,900/s, sits at its
+  // stability edge near 1.2 ms) and "semi_explicit_euler2" are Simbody's own.
+  std::string integrator = "ros2";
+  // Local error allowed per step (Simbody's norm: RMS over q, u and z, each relative to
+  // max(1, |y|)); for ros2 that of its embedded first-order solution, a bound of its own.
+  double integrator_accuracy = 1e-3;
+  double integrator_max_step_s = 2e-3;
   // The app's in-process arm writes each trial's interaction forces here (empty: not written).
   std::string interaction_forces_csv;
 };
