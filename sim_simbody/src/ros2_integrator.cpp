@@ -24,9 +24,9 @@ namespace {
 
 constexpr double kGamma = 1.0 - 0.70710678118654752440;
 // M in W is refreshed when a coordinate has moved this far since the last refresh: it only
-// has to keep the stiff modes in W (a W-method keeps its order for any J), and within 0.05 rad
-// the arm's mass matrix changes by a few percent. Measured: refreshing every hold moves the
-// bench's trajectories by under 1e-5 rad against this.
+// has to keep the stiff modes in W (a W-method keeps its order for any J), and M's entries go
+// as sines and cosines of the angles, a few percent per 0.05 rad. Measured on the bench's
+// motion against the converged run: 1.7e-5 rad with this rule, 2.7e-5 refreshing every hold.
 constexpr double kMassRefreshMoved_rad = 0.05;
 // A step is never shorter than this fraction of the step cap; there it is accepted whatever
 // its estimate, which bounds a write's cost (at most 1000 steps a hold).
