@@ -43,5 +43,5 @@ s1_assist_spring:
 # 4e-7 rad (position mode); RK-Merson capped at 1 ms (rk_merson, 1e-4, 1e-3) within 2e-8 and
 # 3e-7 rad, at 10 evaluations a period against 2 and 4 (tests/sim/integration_accuracy_test.cpp).
 integrator: ros2
-integrator_accuracy: 1.0e-3
+integrator_accuracy: 3.0e-3
 integrator_max_step_s: 2.0e-3

@@ -129,7 +129,9 @@ class Ros2Integrator final : public ArmIntegrator {
       f0_valid_ = true;
     }
     w_.solve(f0_.data(), k1_.data(), ny);
-    stage_.updTime() = state_.getTime() + h;
+    // The step's end at its left limit, one ulp before: a perturbation window that opens or
+    // closes on a hold's boundary acts in the hold it belongs to (holds are [t0, t1)).
+    stage_.updTime() = std::nextafter(state_.getTime() + h, state_.getTime());
     double* ys = stage_.updY().updContiguousScalarData();
     for (std::size_t i = 0; i < ny; ++i) ys[i] = y0_[i] + h * k1_[i];
     derivative(stage_, f1_);

@@ -10,7 +10,7 @@
 // RMS. The results tables give MAE in rad to the 4th decimal; an MAE moves by at most the
 // largest joint error, so within 5e-5 rad a table moves by at most half its last digit.
 // Measured (release, x86-64), max / RMS: ros2 (the default) 1.7e-5 / 4.2e-6 rad torque mode,
-// 3.0e-7 / 4.7e-8 rad position mode; RK-Merson capped at 1 ms (the scheme before) 1.6e-8 / 3.3e-9 and
+// 3.3e-7 / 4.8e-8 rad position mode; RK-Merson capped at 1 ms (the scheme before) 1.6e-8 / 3.3e-9 and
 // 2.4e-7 / 3.2e-8 rad; SemiExplicitEuler2 at 1e-4, too coarse, 3.1e-3 / 7.0e-4 and 8.2e-5 /
 // 1.6e-5 rad.
 #include <cmath>

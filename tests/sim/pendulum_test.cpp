@@ -81,6 +81,10 @@ TEST(Pendulum, FirstPeriodAfterResetIntegratesTheCommandedTorque) {
 TEST(Pendulum, SeaPendulumConservesEnergyWithoutDamping) {
   ArmConfig c = test::pendulum_config(test::write_urdf("pend_energy.urdf", test::pendulum_urdf({kM, kL, 0.0, 50.0})));
   c.sea = {SeaParams{843.0, 0.05, 0.0}};  // Baxter shoulder spring, no damper
+  // Undamped, this is where ROS2's L-stable step shows its numerical damping: at the default
+  // accuracy (3e-3) it loses 4.3e-4 J here, at 1e-4 1.3e-5 J (RK-Merson at 1e-4: 2e-9 J). On
+  // the arm every SEA has its damper (zeta ~ 0.35), which dwarfs it.
+  c.integrator_accuracy = 1e-4;
   SimbodyArm arm(c);
   JointVector q{};
   q[0] = 1.0;
@@ -94,9 +98,8 @@ TEST(Pendulum, SeaPendulumConservesEnergyWithoutDamping) {
     ASSERT_TRUE(arm.write(zero));
     worst = std::max(worst, std::abs(arm.mechanical_energy_j() - e0));
   }
-  // Energy scale m g L = 4.9 J; the default integration keeps the drift below 1e-4 of it
-  // (measured 2.1e-4 J: ROS2's L-stable step damps the undamped 21 Hz rotor mode slightly;
-  // 2.6e-7 J with RK-Merson at 1e-4).
+  // Energy scale m g L = 4.9 J; the drift stays below 1e-4 of it (without the rotors' kinetic
+  // energy it would be 0.48 J).
   EXPECT_LT(worst, 1e-4 * kM * kGravity_m_s2 * kL) << "drift " << worst << " J";
   // The swing moved: it was not a trivially still state.
   JointState s;

@@ -43,6 +43,25 @@ TEST(Perturbation, PushHoldsThePendulumAtTanQEqualsFOverMg) {
   EXPECT_NEAR(s.position_rad[0], 0.0, 1e-3);
 }
 
+// Windows are half-open, [start, start + duration): a push opening on a period's boundary
+// acts from that boundary on, not in the period it ends. The pendulum hangs at rest, so any
+// force shows: the period before ends with it exactly still, the one after does not.
+TEST(Perturbation, PushOpeningOnABoundaryActsFromThatBoundaryOn) {
+  SimbodyArm arm(pendulum("push_edge.urdf"));
+  arm.begin_trial();
+  arm.set_push(Push{{-4.0, 0.0, 0.0}, 0.1, 100.0});  // 0.1 s: the end of the 50th period
+  JointState s;
+  for (int i = 0; i < 50; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  arm.read(s);
+  ASSERT_NEAR(s.stamp_s, 0.1, 1e-12);
+  EXPECT_EQ(s.velocity_rad_s[0], 0.0);
+  EXPECT_EQ(s.position_rad[0], 0.0);
+  ASSERT_TRUE(arm.write(zero_torque()));
+  arm.read(s);
+  // A push of 4 N at 0.5 m on 0.25 kg m^2 for 2 ms: u = 8 rad/s^2 * 2 ms, less damping.
+  EXPECT_GT(s.velocity_rad_s[0], 0.5 * 8.0 * 0.002);
+}
+
 TEST(Perturbation, BlockStopsTheTipAndReportsTheBalancingForce) {
   SimbodyArm arm(pendulum("block.urdf"));
   JointVector q{};

@@ -71,7 +71,7 @@ struct ArmConfig {
   std::string integrator = "ros2";
   // Local error allowed per step (Simbody's norm: RMS over q, u and z, each relative to
   // max(1, |y|)); for ros2 that of its embedded first-order solution, a bound of its own.
-  double integrator_accuracy = 1e-3;
+  double integrator_accuracy = 3e-3;
   double integrator_max_step_s = 2e-3;
   // The app's in-process arm writes each trial's interaction forces here (empty: not written).
   std::string interaction_forces_csv;
