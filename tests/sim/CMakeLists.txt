@@ -8,7 +8,9 @@ target_compile_definitions(purkinje_sim_model_tests PRIVATE ${PURKINJE_SIM_TEST_
 gtest_discover_tests(purkinje_sim_model_tests TEST_PREFIX "sim." DISCOVERY_TIMEOUT 60)
 
 add_executable(purkinje_sim_arm_tests test_pendulum.cpp test_sea.cpp test_position_control.cpp
-  test_lockstep.cpp test_perturbation.cpp)
+  test_lockstep.cpp test_perturbation.cpp test_ros2_integrator.cpp test_sea_w_matrix.cpp
+  test_integration_accuracy.cpp)
+target_include_directories(purkinje_sim_arm_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim_simbody/src)
 target_link_libraries(purkinje_sim_arm_tests PRIVATE purkinje::sim_simbody purkinje_test_alloc_guard
   GTest::gtest_main)
 target_compile_definitions(purkinje_sim_arm_tests PRIVATE ${PURKINJE_SIM_TEST_DEFS})
