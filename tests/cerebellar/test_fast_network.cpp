@@ -135,44 +135,61 @@ TEST(FastNetwork, SameSpikeTrainsAsTheReferenceAtFullSizeForOneCircle) {
   expect_same_spike_trains(NetworkShape{}, 1000);
 }
 
-// A CF burst on every PC with a budget of one PF arrival per step: the depression is spread
-// over later steps, none is lost. With no PF arriving meanwhile (the fibres are silent), the
-// weights end bit for bit where the reference, which applies it at once, puts them.
-TEST(FastNetwork, LtdPastTheBudgetIsDeferredNotDropped) {
-  const NetworkShape shape{1, 1, 2};  // one GC, 2 + 2 PCs
-  CerebellarNetwork ref(shape, NetworkParams{});
-  FastNetworkOptions options;
-  options.ltd_budget_updates = shape.pc_count();  // one arrival x every PC per step
-  FastCerebellarNetwork fast(shape, NetworkParams{}, options);
-  const std::vector<std::uint32_t> all_mf{0, 1, 2, 3}, all_cf{0, 1, 2, 3};
-  for (int n = 0; n < 100; ++n) {  // 200 ms of PF spikes at 250 Hz
-    ref.step(all_mf, {});
-    fast.step(all_mf, {});
+// LTD's other paths, each against the reference: a burst on every PC (depressed where the
+// row lies), a burst on part of one micro-complex, PCs out of order and repeated (each
+// repetition is one more update, as in the reference), a reset of the activity between
+// them, a history ring small enough to overwrite arrivals still inside the window, and
+// a depression strong enough to clip weights at their minimum.
+void expect_same_weights_under_cf_bursts(const NetworkShape& shape, std::size_t history_capacity, double ltd_ns) {
+  NetworkParams params;
+  params.plasticity.ltd_history_capacity = history_capacity;
+  params.plasticity.ltd_ns = ltd_ns;
+  CerebellarNetwork ref(shape, params);
+  FastCerebellarNetwork fast(shape, params);
+  Drive drive(shape);
+  std::vector<std::uint32_t> all(shape.pc_count()), part, repeated{7, 3, 3, 0, 11, 3, 0};
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<std::uint32_t>(i);
+  for (std::uint32_t i = 5; i < 25; ++i) part.push_back(i);
+  for (long n = 0; n < 1500; ++n) {
+    drive.next(n);
+    std::span<const std::uint32_t> cf = drive.cfs();
+    if (n % 300 == 250) cf = all;
+    if (n % 300 == 270) cf = part;
+    if (n % 300 == 290) cf = repeated;
+    if (n == 800) {
+      ref.reset_activity();
+      fast.reset_activity();
+    }
+    ref.step(drive.mf, cf);
+    fast.step(drive.mf, cf);
+    ASSERT_EQ(ref.last_step_spikes().gc, fast.last_step_spikes().gc) << "step " << n;
+    ASSERT_EQ(ref.last_step_spikes().pc, fast.last_step_spikes().pc) << "step " << n;
+    ASSERT_EQ(ref.last_step_spikes().dcn, fast.last_step_spikes().dcn) << "step " << n;
   }
-  for (int n = 0; n < 10; ++n) {  // the last spikes arrive
-    ref.step({}, {});
-    fast.step({}, {});
+  const auto wa = ref.weights(), wb = fast.weights();
+  std::size_t differing = 0, at_min = 0;
+  for (std::size_t k = 0; k < wa.size(); ++k) {
+    differing += wa[k] != wb[k];
+    at_min += wa[k] == static_cast<float>(params.weights.pf_pc_min_ns);
   }
-  ref.step({}, all_cf);
-  fast.step({}, all_cf);
-  EXPECT_EQ(fast.ltd_step_updates(), shape.pc_count());
-  for (int n = 0; n < 200; ++n) {
-    ref.step({}, {});
-    fast.step({}, {});
-  }
-  const auto& st = fast.ltd_stats();
-  // Of the 50 PF spikes, the ~37 that arrived 70-400 ms before the CF are depressed.
-  EXPECT_GT(st.deferred_updates, 30u * shape.pc_count());
-  EXPECT_EQ(st.updates % shape.pc_count(), 0u);
-  EXPECT_EQ(st.max_delay_steps + 1, st.updates / shape.pc_count());
-  EXPECT_EQ(st.pending_jobs, 0u);
-  for (std::size_t i = 0; i < shape.pc_count(); ++i) {
-    EXPECT_EQ(ref.weight(0, i), fast.weight(0, i));
-    EXPECT_LT(fast.weight(0, i), 1.6f + 50 * 0.002f);  // depressed below LTP alone
-  }
-  std::printf("burst on %zu PCs: %llu updates, %llu deferred, last one %llu steps late\n", shape.pc_count(),
-              static_cast<unsigned long long>(st.updates), static_cast<unsigned long long>(st.deferred_updates),
-              static_cast<unsigned long long>(st.max_delay_steps));
+  EXPECT_EQ(differing, 0u);
+  // Each burst on every PC depresses all of them for each of the ~700 arrivals in the window.
+  EXPECT_GT(fast.ltd_stats().updates, 5 * shape.pc_count() * (history_capacity < 700 ? 1 : 100));
+  EXPECT_EQ(ref.ltd_history_overflows(), fast.ltd_history_overflows());
+  EXPECT_EQ(fast.ltd_stats().deferred_updates, 0u);
+  std::printf("history of %zu, beta %g: %llu synapse updates, %zu of %zu weights at the minimum, %llu overflows\n",
+              history_capacity, ltd_ns, static_cast<unsigned long long>(fast.ltd_stats().updates), at_min, wa.size(),
+              static_cast<unsigned long long>(fast.ltd_history_overflows()));
+}
+
+TEST(FastNetwork, LtdOfBurstsAndRepeatedSpikesIsTheReferencesBitForBit) {
+  expect_same_weights_under_cf_bursts(NetworkShape{2, 6, 10}, NetworkParams{}.plasticity.ltd_history_capacity, -0.001);
+}
+
+TEST(FastNetwork, LtdWithAnOverflowingHistoryAndClippedWeightsIsTheReferencesBitForBit) {
+  // Hundreds of arrivals sit in a 400 ms window of this input: 64 slots overwrite most of them.
+  // beta = -0.2 nS takes a weight from 1.6 nS to 0 within a burst's arrivals.
+  expect_same_weights_under_cf_bursts(NetworkShape{2, 6, 10}, 64, -0.2);
 }
 
 // The controller with either engine: the same torques step for step.

@@ -1,5 +1,5 @@
 // Stand-alone `purkinje bench cerebellum`:
-//   bench_cerebellum [seconds] [fast|reference] [--json] [--budget=N] [--lag=S] [--worst=N] [--callgrind]
+//   bench_cerebellum [seconds] [fast|reference] [--json] [--lag=S] [--worst=N] [--callgrind]
 // --callgrind runs this bench again under valgrind and prints the instructions per update().
 #include <unistd.h>
 
@@ -24,7 +24,6 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--callgrind") == 0) callgrind = true;
     else if (std::strcmp(argv[i], "reference") == 0) o.engine = EngineKind::kReference;
     else if (std::strcmp(argv[i], "fast") == 0) o.engine = EngineKind::kFast;
-    else if (std::strncmp(argv[i], "--budget=", 9) == 0) o.ltd_budget_updates = std::atof(argv[i] + 9);
     else if (std::strncmp(argv[i], "--lag=", 6) == 0) o.lag_s = std::atof(argv[i] + 6);
     else if (std::strncmp(argv[i], "--worst=", 8) == 0) o.worst_case_bursts = std::strtoul(argv[i] + 8, nullptr, 10);
     else if (char* end = nullptr; (o.seconds = std::strtod(argv[i], &end)) <= 0.0 || *end != '\0') {

@@ -45,7 +45,7 @@ void CerebellarController::configure(const ControllerConfig& config) {
   effort_limit_nm_ = config.effort_limit_nm;
   seed_ = config.seed;
   check_machine_memory(s);
-  network_ = make_engine(s.engine, s.shape, s.network, s.fast);
+  network_ = make_engine(s.engine, s.shape, s.network);
   if (!s.weights_in.empty()) load_weights(s.weights_in, s.shape, network_->weights());
   mossy_ = MossyFibreEncoder(s.shape, s.mf_ranges);
   climbing_ = ClimbingFibreEncoder(s.shape, s.climbing, config.period_s, seed_);

@@ -87,7 +87,6 @@ ControllerConfig bench_config(const std::vector<JointVector>& q, const std::vect
     c.effort_limit_nm[j] = limit_nm[j];
   }
   c.params.set_text("engine", o.engine == EngineKind::kFast ? "fast" : "reference");
-  if (o.ltd_budget_updates >= 0.0) c.params.set_numbers("ltd_budget_updates", {o.ltd_budget_updates});
   c.params.set_text("pipeline", "never");  // the controller alone, on one core: what this bench states
   return c;
 }
@@ -115,7 +114,6 @@ CerebellumBenchResult run_cerebellum_bench(const CerebellumBenchOptions& o) {
   r.gc = r.shape.gc_count();
   r.pc = r.shape.pc_count();
   r.synapses = net.weights().size();
-  r.ltd_budget_updates = static_cast<double>(ctl.settings().fast.ltd_budget_updates);
 
   const std::size_t n = q.size();
   const auto lag = static_cast<std::size_t>(std::lround(o.lag_s / config.period_s));
@@ -167,8 +165,8 @@ CerebellumBenchResult run_cerebellum_bench(const CerebellumBenchOptions& o) {
   r.spikes_per_s_cf = static_cast<double>(t.cf) / r.seconds;
   r.mean_abs_error = error_sum / static_cast<double>(r.steps * r.shape.joints);
 
-  // Worst case: every CF of every micro-complex in one step, then the ticks that carry its
-  // deferred LTD; the controller's own ticks continue around it.
+  // Worst case: every CF of every micro-complex in one step (its LTD is applied in that
+  // step), and the ticks after it; the controller's own ticks continue around it.
   MossyFibreEncoder mossy(r.shape, ctl.settings().mf_ranges);
   std::vector<std::uint32_t> mf(r.shape.joints * NetworkShape::kVariables), all_cf(r.pc);
   for (std::size_t i = 0; i < r.pc; ++i) all_cf[i] = static_cast<std::uint32_t>(i);
@@ -187,7 +185,7 @@ CerebellumBenchResult run_cerebellum_bench(const CerebellumBenchOptions& o) {
     net.step(mf, all_cf);
     double burst_cpu = 1e6 * (now_s(CLOCK_THREAD_CPUTIME_ID) - c0);
     r.worst_tick_wall_us = std::max(r.worst_tick_wall_us, 1e6 * (now_s(CLOCK_MONOTONIC) - w0));
-    for (std::size_t m = 0; m < 20; ++m) {  // the ticks after it, which carry deferred LTD
+    for (std::size_t m = 0; m < 20; ++m) {  // the ticks after it, with the CF-driven PC and DCN activity
       sample(++k);
       UpdateInput in{static_cast<double>(k) * config.period_s, config.period_s, &state, &ref};
       const double d0 = now_s(CLOCK_THREAD_CPUTIME_ID), e0 = now_s(CLOCK_MONOTONIC);
@@ -202,10 +200,6 @@ CerebellumBenchResult run_cerebellum_bench(const CerebellumBenchOptions& o) {
   if (!worst.empty()) {
     r.worst_tick_cpu_us = *std::max_element(worst.begin(), worst.end());
     r.worst_tick_median_cpu_us = percentiles(worst).p50_us;
-  }
-  if (fast != nullptr) {
-    r.ltd_deferred_updates = fast->ltd_stats().deferred_updates;
-    r.ltd_max_delay_steps = fast->ltd_stats().max_delay_steps;
   }
   r.ltd_history_overflows = net.ltd_history_overflows();
 
@@ -226,19 +220,18 @@ std::string to_json(const CerebellumBenchResult& r) {
       "\"spikes_per_s\": {\"mf\": %.0f, \"gc\": %.0f, \"pc\": %.0f, \"dcn\": %.0f, \"cf\": %.0f}, "
       "\"mean_abs_error\": %.4f, \"gc_classes_max\": %zu, "
       "\"worst_case\": {\"what\": \"CF burst in all micro-complexes\", \"tick_us_max\": %.1f, "
-      "\"tick_us_median\": %.1f, \"tick_wall_us_max\": %.1f, \"ltd_updates_per_burst\": %llu, "
-      "\"ltd_deferred_updates\": %llu, \"ltd_max_delay_steps\": %llu}, \"ltd_history_overflows\": %llu, "
+      "\"tick_us_median\": %.1f, \"tick_wall_us_max\": %.1f, \"ltd_updates_per_burst\": %llu}, "
+      "\"ltd_history_overflows\": %llu, "
       "\"config\": {\"joints\": %zu, \"mf\": %zu, \"gc\": %zu, \"pc\": %zu, \"dcn\": %zu, \"cf\": %zu, "
-      "\"synapses_pf_pc\": %zu, \"learning\": true, \"ltd_budget_updates\": %.0f, \"seconds\": %.2f, "
+      "\"synapses_pf_pc\": %zu, \"learning\": true, \"seconds\": %.2f, "
       "\"steps\": %zu, \"period_s\": 0.002, \"input\": \"circle trajectory, actual lagged + noise\"}}",
       r.engine.c_str(), r.rt_factor, r.rt_factor_wall, r.cpu.p50_us, r.cpu.p99_us, r.cpu.p999_us, r.cpu.max_us,
       r.wall.p50_us, r.wall.p99_us, r.wall.p999_us, r.wall.max_us, r.peak_rss_mb, r.build_s, r.spikes_per_s_mf,
       r.spikes_per_s_gc, r.spikes_per_s_pc, r.spikes_per_s_dcn, r.spikes_per_s_cf, r.mean_abs_error,
       r.gc_classes_max, r.worst_tick_cpu_us, r.worst_tick_median_cpu_us, r.worst_tick_wall_us,
       static_cast<unsigned long long>(r.worst_ltd_updates_per_burst),
-      static_cast<unsigned long long>(r.ltd_deferred_updates), static_cast<unsigned long long>(r.ltd_max_delay_steps),
       static_cast<unsigned long long>(r.ltd_history_overflows), r.shape.joints, r.shape.mf_count(), r.gc, r.pc, r.pc,
-      r.pc, r.synapses, r.ltd_budget_updates, r.seconds, r.steps);
+      r.pc, r.synapses, r.seconds, r.steps);
   return buf;
 }
 
@@ -271,23 +264,20 @@ InstructionCount count_update_instructions(const std::string& command, std::size
 std::string to_text(const CerebellumBenchResult& r) {
   char buf[4096];
   std::snprintf(buf, sizeof buf,
-                "cerebellum (%s engine): %zu joints, %zu MF, %zu GC, %zu PC/DCN/CF, %zu PF-PC synapses, learning on, "
-                "LTD budget %.0f updates/step\n"
+                "cerebellum (%s engine): %zu joints, %zu MF, %zu GC, %zu PC/DCN/CF, %zu PF-PC synapses, learning on\n"
                 "  %.2f s simulated (%zu ticks), built in %.3f s, peak RSS %.1f MB\n"
                 "  real-time factor %.1f (thread CPU), %.1f (wall)\n"
                 "  tick CPU us: p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f   (wall: p50 %.1f p99 %.1f p99.9 %.1f max %.1f)\n"
                 "  spikes/s: mf %.0f  gc %.0f  pc %.0f  dcn %.0f  cf %.0f;  mean |error| %.4f;  GC classes <= %zu\n"
                 "  worst case (CF burst in all micro-complexes): tick CPU max %.1f us, median %.1f us (wall max %.1f us);"
-                " %llu LTD updates per burst, %llu deferred in all, longest wait %llu steps; history overflows %llu\n",
-                r.engine.c_str(), r.shape.joints, r.shape.mf_count(), r.gc, r.pc, r.synapses, r.ltd_budget_updates,
+                " %llu LTD updates per burst, applied in its step; history overflows %llu\n",
+                r.engine.c_str(), r.shape.joints, r.shape.mf_count(), r.gc, r.pc, r.synapses,
                 r.seconds, r.steps, r.build_s, r.peak_rss_mb, r.rt_factor, r.rt_factor_wall, r.cpu.p50_us,
                 r.cpu.p99_us, r.cpu.p999_us, r.cpu.max_us, r.wall.p50_us, r.wall.p99_us, r.wall.p999_us,
                 r.wall.max_us, r.spikes_per_s_mf, r.spikes_per_s_gc, r.spikes_per_s_pc, r.spikes_per_s_dcn,
                 r.spikes_per_s_cf, r.mean_abs_error, r.gc_classes_max, r.worst_tick_cpu_us,
                 r.worst_tick_median_cpu_us, r.worst_tick_wall_us,
                 static_cast<unsigned long long>(r.worst_ltd_updates_per_burst),
-                static_cast<unsigned long long>(r.ltd_deferred_updates),
-                static_cast<unsigned long long>(r.ltd_max_delay_steps),
                 static_cast<unsigned long long>(r.ltd_history_overflows));
   return buf;
 }

@@ -170,8 +170,6 @@ CerebellarSettings read_settings(const ControllerConfig& config) {
   const std::string engine = p.text("engine", "fast");
   if (engine != "fast" && engine != "reference") fail(p, "engine", "expected fast or reference, got '" + engine + "'");
   s.engine = engine == "fast" ? EngineKind::kFast : EngineKind::kReference;
-  s.fast.ltd_budget_updates = static_cast<std::uint64_t>(
-      p.number("ltd_budget_updates", static_cast<double>(s.fast.ltd_budget_updates), 0, 1e12));
   const std::string pipeline = p.text("pipeline", "never");
   if (pipeline != "auto" && pipeline != "always" && pipeline != "never")
     fail(p, "pipeline", "expected auto, always or never, got '" + pipeline + "'");

@@ -12,7 +12,7 @@
 namespace purkinje::cerebellar {
 namespace {
 
-LtdHistory make_ltd(const NetworkShape& shape, const NetworkParams& params, const FastNetworkOptions& options) {
+LtdHistory make_ltd(const NetworkShape& shape, const NetworkParams& params) {
   const auto& pl = params.plasticity;
   const double dt = params.substep_ms;
   const auto max_lag = static_cast<std::size_t>(std::floor(pl.ltd_window_ms / dt));
@@ -20,8 +20,8 @@ LtdHistory make_ltd(const NetworkShape& shape, const NetworkParams& params, cons
   std::vector<double> kernel(max_lag + 1, 0.0);
   for (std::size_t lag = 0; lag <= max_lag; ++lag)
     kernel[lag] = pl.ltd_ns * ltd_kernel(-static_cast<double>(lag) * dt, pl.ltd_tau_ms, pl.ltd_dk_ms);
-  return LtdHistory(pl.ltd_history_capacity, std::move(kernel), min_lag, shape.pc_count(),
-                    static_cast<float>(params.weights.pf_pc_min_ns), std::max<std::size_t>(options.ltd_max_pending, 1));
+  return LtdHistory(pl.ltd_history_capacity, std::move(kernel), min_lag, shape.gc_count(), shape.pc_count(),
+                    static_cast<float>(params.weights.pf_pc_min_ns));
 }
 
 // LifStepper::advance for n cells, branch-free so GCC vectorises it (restrict parameters:
@@ -125,9 +125,8 @@ inline void for_each_fired(const double* fired, std::size_t n, OnFire&& on_fire)
 
 }  // namespace
 
-FastCerebellarNetwork::FastCerebellarNetwork(const NetworkShape& shape, const NetworkParams& params,
-                                             const FastNetworkOptions& options)
-    : shape_(shape), params_(params), options_(options) {
+FastCerebellarNetwork::FastCerebellarNetwork(const NetworkShape& shape, const NetworkParams& params)
+    : shape_(shape), params_(params) {
   const NetworkTiming timing = check_network(shape, params);
   substeps_per_step_ = timing.substeps_per_step;
   delay_substeps_ = timing.delay_substeps;
@@ -153,14 +152,14 @@ FastCerebellarNetwork::FastCerebellarNetwork(const NetworkShape& shape, const Ne
   cf_line_ = SpikeDelayLine(delay, n_pc);
   pf_line_ = SpikeDelayLine(delay, n_gc);
   pc_line_ = SpikeDelayLine(delay, n_pc);
-  ltd_ = make_ltd(shape, params, options);
+  ltd_ = make_ltd(shape, params);
 
   dcn_spikes_.assign(n_pc, 0);
   gc_spikes_.assign(n_gc * substeps_per_step_, GcSpike{0, 0});
 }
 
 void FastCerebellarNetwork::reset_activity() noexcept {
-  ltd_.finish_and_clear(weights_.data());
+  ltd_.clear();
   granule_.reset();
   std::fill(pc_v_mv_.begin(), pc_v_mv_.end(), params_.purkinje.el_mv);
   std::fill(pc_ampa_ns_.begin(), pc_ampa_ns_.end(), 0.0);
@@ -182,7 +181,7 @@ void FastCerebellarNetwork::step(std::span<const std::uint32_t> mf_spikes,
   last_ = {};
   gc_spike_count_ = 0;
   std::fill(dcn_spikes_.begin(), dcn_spikes_.end(), std::uint8_t{0});
-  ltd_.begin_step(options_.ltd_budget_updates);
+  ltd_.begin_step();
   const std::int64_t s0 = substep_;
   for (std::uint32_t m : mf_spikes)
     if (m < shape_.mf_count()) {
@@ -214,7 +213,7 @@ void FastCerebellarNetwork::step(std::span<const std::uint32_t> mf_spikes,
   total_.dcn += last_.dcn;
 }
 
-// As CerebellarNetwork::deliver, with the LTD queued under the step's budget.
+// As CerebellarNetwork::deliver.
 void FastCerebellarNetwork::deliver(std::int64_t s) noexcept {
   const auto& w = params_.weights;
   const auto& pl = params_.plasticity;
@@ -244,8 +243,7 @@ void FastCerebellarNetwork::deliver(std::int64_t s) noexcept {
   }
   pf_line_.clear(s);
 
-  if (pl.learning && !cfs.empty()) ltd_.request(s, cfs, weights_.data());
-  if (ltd_.pending()) ltd_.drain(weights_.data());
+  if (pl.learning && !cfs.empty()) ltd_.depress(s, cfs, weights_.data());
   cf_line_.clear(s);
 
   for (std::uint32_t i : pc_line_.due(s)) dcn_gaba_ns_[i] += w.pc_dcn_ns;

@@ -6,126 +6,156 @@
 namespace purkinje::cerebellar {
 namespace {
 
-// w = max(w + dw, w_min) on the job's PCs of one PF row, in the reference's order; unrolled
-// by four because one update is only a few instructions and the loop's own cost was a third.
-inline void depress_row(float* row, const std::uint32_t* pcs, std::size_t n, float dw, float w_min) noexcept {
-  std::size_t k = 0;
-  for (; k + 4 <= n; k += 4) {
-    float* a = row + pcs[k];
-    *a = std::max(*a + dw, w_min);
-    float* b = row + pcs[k + 1];
-    *b = std::max(*b + dw, w_min);
-    float* c = row + pcs[k + 2];
-    *c = std::max(*c + dw, w_min);
-    float* d = row + pcs[k + 3];
-    *d = std::max(*d + dw, w_min);
-  }
-  for (; k < n; ++k) {
-    float* a = row + pcs[k];
-    *a = std::max(*a + dw, w_min);
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_THREAD__)  // TSan cannot run ifunc resolvers
+#define PURKINJE_LTD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define PURKINJE_LTD_CLONES
+#endif
+
+// A cell's arrivals in order on one row's synapses of the spiking PCs, each as the
+// reference's w = max(w + dw, w_min), all synapses in one vector operation.
+PURKINJE_LTD_CLONES void depress_synapses(float* __restrict w, std::size_t lanes, const float* __restrict dws,
+                                          std::size_t n_dws, float w_min) noexcept {
+  for (std::size_t a = 0; a < n_dws; ++a) {
+    const float dw = dws[a];
+    for (std::size_t k = 0; k < lanes; ++k) w[k] = std::max(w[k] + dw, w_min);
   }
 }
 
+// The same for PCs that spiked more than once in the substep: the reference applies each
+// arrival's update once per repetition.
+void depress_repeated(float* row, const std::uint32_t* pcs, const std::uint32_t* repeats, std::size_t n,
+                      const float* dws, std::size_t n_dws, float w_min) noexcept {
+  for (std::size_t k = 0; k < n; ++k) {
+    float w = row[pcs[k]];
+    for (std::size_t a = 0; a < n_dws; ++a)
+      for (std::uint32_t r = 0; r < repeats[k]; ++r) w = std::max(w + dws[a], w_min);
+    row[pcs[k]] = w;
+  }
+}
+
+constexpr std::size_t kLanes = 16;  // the widest vector (AVX-512) in floats
+// Synapses gathered at once (32 kB): their loads are independent, so their cache misses
+// overlap, which they do not when each row is gathered just before its arithmetic.
+constexpr std::size_t kGatheredSynapses = 8192;
+
 }  // namespace
 
-LtdHistory::LtdHistory(std::size_t capacity, std::vector<double> kernel, std::size_t min_lag, std::size_t pcs,
-                       float w_min, std::size_t max_jobs)
-    : ring_(capacity, Arrival{0, 0}), kernel_(std::move(kernel)), min_lag_(min_lag), max_lag_(kernel_.size() - 1),
-      pcs_(pcs), w_min_(w_min), queue_(max_jobs), queue_pcs_(max_jobs * pcs, 0) {
-  kernel_f_.reserve(kernel_.size());
-  for (double k : kernel_) kernel_f_.push_back(static_cast<float>(k));
+LtdHistory::LtdHistory(std::size_t capacity, std::vector<double> kernel, std::size_t min_lag, std::size_t gcs,
+                       std::size_t pcs, float w_min)
+    : ring_(capacity, Arrival{0, 0, 0, -1}), last_(gcs, -1), seen_(gcs, 0), min_lag_(min_lag),
+      max_lag_(kernel.size() - 1), pcs_(pcs), w_min_(w_min), spike_pcs_(pcs, 0), repeats_(pcs, 0),
+      cells_(capacity), dws_(capacity, 0.0f),
+      synapses_(std::max(kGatheredSynapses, (pcs + kLanes - 1) / kLanes * kLanes), 0.0f) {
+  kernel_f_.reserve(kernel.size());
+  for (double k : kernel) kernel_f_.push_back(static_cast<float>(k));
 }
 
 void LtdHistory::record(std::uint32_t gc, std::int64_t s) noexcept {
   const auto capacity = static_cast<std::int64_t>(ring_.size());
-  Arrival& slot = ring_[static_cast<std::size_t>(recorded_ % capacity)];
+  const auto at = static_cast<std::uint32_t>(recorded_ % capacity);
+  Arrival& slot = ring_[at];
   // The reference's count: an arrival overwritten while still inside the kernel's window.
-  if (recorded_ >= capacity && static_cast<std::size_t>(s - slot.substep) <= max_lag_) ++overflows_;
-  slot = {gc, s};
-  ++recorded_;
+  if (recorded_ - valid_from_ >= capacity && static_cast<std::size_t>(s - slot.substep) <= max_lag_) ++overflows_;
+  const std::int64_t previous = last_[gc];
+  slot = {gc, static_cast<std::uint32_t>(previous >= 0 ? previous % capacity : 0), s, previous};
+  last_[gc] = recorded_++;
 }
 
-void LtdHistory::request(std::int64_t s, std::span<const std::uint32_t> pcs, float* weights) noexcept {
+void LtdHistory::clear() noexcept { valid_from_ = recorded_; }
+
+std::size_t LtdHistory::sort_pcs(std::span<const std::uint32_t> pcs) noexcept {
+  // At most one slot per PC arrives per substep (the CF delay line's), so pcs fits.
+  std::uint32_t* const out = spike_pcs_.data();
+  std::copy(pcs.begin(), pcs.end(), out);
+  if (!std::is_sorted(out, out + pcs.size())) std::sort(out, out + pcs.size());
+  std::size_t n = 0;
+  max_repeats_ = 1;
+  for (std::size_t k = 0; k < pcs.size(); ++k) {
+    if (n != 0 && out[n - 1] == out[k]) {
+      max_repeats_ = std::max(max_repeats_, ++repeats_[n - 1]);
+      continue;
+    }
+    out[n] = out[k];
+    repeats_[n++] = 1;
+  }
+  return n;
+}
+
+void LtdHistory::depress(std::int64_t s, std::span<const std::uint32_t> pcs, float* weights) noexcept {
   if (pcs.empty()) return;
-  while (jobs_ == queue_.size()) {  // never drop: the oldest job runs past the budget
-    ++stats_.overruns;
-    run_front(weights, false);
-  }
-  const std::size_t slot = (front_ + jobs_) % queue_.size();
-  queue_[slot] = {s, step_, pcs.size(), recorded_ - 1};
-  std::copy(pcs.begin(), pcs.end(), queue_pcs_.begin() + static_cast<std::ptrdiff_t>(slot * pcs_));
-  ++jobs_;
-  stats_.pending_jobs = jobs_;
-}
-
-void LtdHistory::begin_step(std::uint64_t budget) noexcept {
-  ++step_;
-  budget_ = budget;
-  used_ = 0;
-}
-
-void LtdHistory::drain(float* weights) noexcept {
-  while (jobs_ != 0 && run_front(weights, true)) {
-  }
-}
-
-void LtdHistory::finish_and_clear(float* weights) noexcept {
-  while (jobs_ != 0) run_front(weights, false);
-  recorded_ = 0;
-}
-
-bool LtdHistory::run_front(float* weights, bool bounded) noexcept {
-  Job& job = queue_[front_];
-  const std::uint32_t* pcs = queue_pcs_.data() + front_ * pcs_;
-  const auto capacity = static_cast<std::int64_t>(ring_.size());
-  const std::int64_t oldest = recorded_ - capacity;
-  // The ring slot walks back with the arrival index (no division per arrival).
-  std::size_t slot = job.next >= 0 ? static_cast<std::size_t>(job.next % capacity) : 0;
-  // Counted once at the end of the walk, not per arrival.
-  std::uint64_t applied = 0;
-  const auto account = [&] {
-    const std::uint64_t n = applied * job.pc_count;
-    used_ += n;
-    stats_.updates += n;
-    if (job.step != step_ && n != 0) {
-      stats_.deferred_updates += n;
-      stats_.max_delay_steps = std::max(stats_.max_delay_steps, step_ - job.step);
-    }
-  };
-  const bool limited = bounded && budget_ != 0;
-  // Locals: the weight stores could alias members, which the compiler then reloads each time.
+  const std::size_t n = sort_pcs(pcs), n_cells = collect_arrivals(s);
+  const std::uint32_t* const spike_pcs = spike_pcs_.data();
+  const float* const dws = dws_.data();
   const float w_min = w_min_;
-  const float* const kernel = kernel_f_.data();
-  const Arrival* const ring = ring_.data();
-  const std::size_t last_slot = ring_.size() - 1, pc_count = job.pc_count, row_stride = pcs_;
-  const std::size_t min_lag = min_lag_, max_lag = max_lag_;
-  const std::int64_t substep = job.substep;
-  std::int64_t next = job.next;
-  while (next >= 0 && next >= oldest) {
-    const Arrival& pf = ring[slot];
-    const auto lag = static_cast<std::size_t>(substep - pf.substep);
-    if (lag > max_lag) break;
-    if (lag >= min_lag) {
-      const std::uint64_t used = used_ + applied * pc_count;
-      if (limited && used != 0 && used + pc_count > budget_) {
-        job.next = next;
-        account();
-        return false;
+  const auto row_of = [&](const Cell& c) { return weights + static_cast<std::size_t>(c.gc) * pcs_; };
+  if (max_repeats_ > 1) {
+    for (std::size_t c = 0; c < n_cells; ++c)
+      depress_repeated(row_of(cells_[c]), spike_pcs, repeats_.data(), n, dws + cells_[c].first_dw, cells_[c].n_dws,
+                       w_min);
+  } else if (spike_pcs[n - 1] - spike_pcs[0] + 1 == n) {  // a burst in whole micro-complexes: in place
+    for (std::size_t c = 0; c < n_cells; ++c)
+      depress_synapses(row_of(cells_[c]) + spike_pcs[0], n, dws + cells_[c].first_dw, cells_[c].n_dws, w_min);
+  } else {
+    // Padded to whole vectors: the spare lanes are computed and never stored.
+    const std::size_t lanes = (n + kLanes - 1) / kLanes * kLanes, batch = synapses_.size() / lanes;
+    float* const w = synapses_.data();
+    for (std::size_t c0 = 0; c0 < n_cells; c0 += batch) {
+      const std::size_t c1 = std::min(n_cells, c0 + batch);
+      for (std::size_t c = c0; c < c1; ++c) {
+        const float* row = row_of(cells_[c]);
+        float* to = w + (c - c0) * lanes;
+        for (std::size_t k = 0; k < n; ++k) to[k] = row[spike_pcs[k]];
       }
-      depress_row(weights + static_cast<std::size_t>(pf.gc) * row_stride, pcs, pc_count, kernel[lag], w_min);
-      ++applied;
+      for (std::size_t c = c0; c < c1; ++c)
+        depress_synapses(w + (c - c0) * lanes, lanes, dws + cells_[c].first_dw, cells_[c].n_dws, w_min);
+      for (std::size_t c = c0; c < c1; ++c) {
+        float* row = row_of(cells_[c]);
+        const float* from = w + (c - c0) * lanes;
+        for (std::size_t k = 0; k < n; ++k) row[spike_pcs[k]] = from[k];
+      }
     }
-    --next;
-    slot = slot == 0 ? last_slot : slot - 1;
   }
-  job.next = next;
-  account();
-  // Arrivals overwritten while the job waited are lost to it: counted like the reference's.
-  if (job.step != step_ && job.next >= 0 && job.next < recorded_ - capacity) ++overflows_;
-  front_ = (front_ + 1) % queue_.size();
-  --jobs_;
-  stats_.pending_jobs = jobs_;
-  return true;
+  std::uint64_t arrivals = 0;
+  for (std::size_t c = 0; c < n_cells; ++c) arrivals += cells_[c].n_dws;
+  const std::uint64_t updates = arrivals * pcs.size();
+  step_updates_ += updates;
+  stats_.updates += updates;
+}
+
+// The cells with arrivals in the window at substep s, each with the kernel values of its
+// arrivals, newest first (the reference's order per synapse).
+std::size_t LtdHistory::collect_arrivals(std::int64_t s) noexcept {
+  if (++stamp_ == 0) {
+    std::fill(seen_.begin(), seen_.end(), 0u);
+    stamp_ = 1;
+  }
+  const auto capacity = static_cast<std::int64_t>(ring_.size());
+  const std::int64_t oldest = std::max(valid_from_, recorded_ - capacity);
+  const Arrival* const ring = ring_.data();
+  const float* const kernel = kernel_f_.data();
+  float* const dws = dws_.data();
+  const std::size_t max_lag = max_lag_, min_lag = min_lag_, last_slot = ring_.size() - 1;
+  std::size_t n_cells = 0, n_dws = 0;
+  std::size_t slot = recorded_ > 0 ? static_cast<std::size_t>((recorded_ - 1) % capacity) : 0;
+  for (std::int64_t a = recorded_ - 1; a >= oldest; --a, slot = slot == 0 ? last_slot : slot - 1) {
+    const Arrival& newest = ring[slot];
+    const auto lag = static_cast<std::size_t>(s - newest.substep);
+    if (lag > max_lag) break;
+    if (lag < min_lag || seen_[newest.gc] == stamp_) continue;
+    // The cell's newest arrival in the window: its older ones follow by their links.
+    seen_[newest.gc] = stamp_;
+    Cell& cell = cells_[n_cells++];
+    cell = {newest.gc, static_cast<std::uint32_t>(n_dws), 0};
+    for (const Arrival* pf = &newest;;) {
+      dws[n_dws++] = kernel[static_cast<std::size_t>(s - pf->substep)];
+      if (pf->previous < oldest) break;
+      pf = &ring[pf->previous_slot];
+      if (static_cast<std::size_t>(s - pf->substep) > max_lag) break;
+    }
+    cell.n_dws = static_cast<std::uint32_t>(n_dws - cell.first_dw);
+  }
+  return n_cells;
 }
 
 }  // namespace purkinje::cerebellar

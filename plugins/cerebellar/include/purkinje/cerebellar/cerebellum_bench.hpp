@@ -22,7 +22,6 @@ struct CerebellumBenchOptions {
   double lag_s = 0.07;
   double noise_rad = 0.005;
   std::uint64_t seed = 1234;
-  double ltd_budget_updates = -1.0;  // < 0: the controller's default
   // Worst case: this many CF bursts in every micro-complex at once, 100 steps apart.
   std::size_t worst_case_bursts = 10;
 };
@@ -35,7 +34,6 @@ struct CerebellumBenchResult {
   std::string engine;
   NetworkShape shape;
   std::size_t gc = 0, pc = 0, synapses = 0;
-  double ltd_budget_updates = 0;
   double seconds = 0;
   std::size_t steps = 0;
   double build_s = 0;           // configure: the network built and ready
@@ -49,8 +47,6 @@ struct CerebellumBenchResult {
   // Worst case: the ticks carrying a CF burst in all micro-complexes (and those after it).
   double worst_tick_cpu_us = 0, worst_tick_wall_us = 0, worst_tick_median_cpu_us = 0;
   std::uint64_t worst_ltd_updates_per_burst = 0;
-  std::uint64_t ltd_deferred_updates = 0;
-  std::uint64_t ltd_max_delay_steps = 0;
   std::uint64_t ltd_history_overflows = 0;
 };
 

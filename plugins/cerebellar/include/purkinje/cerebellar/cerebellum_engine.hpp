@@ -63,9 +63,9 @@ using FastEngine = EngineOf<FastCerebellarNetwork, EngineKind::kFast>;
 
 // Off-RT.
 inline std::unique_ptr<CerebellumEngine> make_engine(EngineKind kind, const NetworkShape& shape,
-                                                     const NetworkParams& params, const FastNetworkOptions& fast) {
+                                                     const NetworkParams& params) {
   if (kind == EngineKind::kReference) return std::make_unique<ReferenceEngine>(shape, params);
-  return std::make_unique<FastEngine>(shape, params, fast);
+  return std::make_unique<FastEngine>(shape, params);
 }
 
 }  // namespace purkinje::cerebellar

@@ -43,7 +43,6 @@ struct CerebellarSettings {
   double held_kd = 1.0;
   std::string weights_in;                       // empty: start from the initial weights
   EngineKind engine = EngineKind::kFast;        // `engine: fast | reference`
-  FastNetworkOptions fast;                      // `ltd_budget_updates` (fast engine only)
   PipelineMode pipeline = PipelineMode::kNever;
 };
 

@@ -5,8 +5,8 @@
 //   bit the reference's.
 // - PC and DCN: the reference's scheme in branch-free loops with branchless_exp(), so they
 //   vectorise; potentials differ from the reference's by rounding only.
-// - LTD: a budget of synapse updates per step (ltd_history.hpp); past it, depressions wait
-//   for the next steps, none is dropped. With no budget (0) the updates are the reference's.
+// - LTD: every depression in the step of its CF spike, one cell's arrivals at a time
+//   (ltd_history.hpp); the weights are the reference's bit for bit.
 #pragma once
 
 #include <cstddef>
@@ -24,30 +24,21 @@
 
 namespace purkinje::cerebellar {
 
-struct FastNetworkOptions {
-  // Synapse updates (one PF arrival x one CF) of LTD per step; 0: no limit. A CF burst in
-  // every micro-complex of the paper's network is ~600 x 600 = 360,000.
-  std::uint64_t ltd_budget_updates = 150000;  // ~5x a busy step (~26,000 at 19 CF spikes/s per fibre)
-  std::size_t ltd_max_pending = 256;  // queued CF substeps before one runs past the budget
-};
-
 class FastCerebellarNetwork {
  public:
   // Off-RT: sizes every buffer; throws std::invalid_argument on inconsistent parameters.
-  FastCerebellarNetwork(const NetworkShape& shape, const NetworkParams& params, const FastNetworkOptions& options = {});
+  FastCerebellarNetwork(const NetworkShape& shape, const NetworkParams& params);
 
   // RT: one control step, as CerebellarNetwork::step. Allocates nothing.
   void step(std::span<const std::uint32_t> mf_spikes, std::span<const std::uint32_t> cf_spikes) noexcept;
-  // RT: back to rest, weights kept (queued depressions are applied first: none is lost).
+  // RT: back to rest, weights kept.
   void reset_activity() noexcept;
 
   void set_learning(bool on) noexcept { params_.plasticity.learning = on; }
   bool learning() const noexcept { return params_.plasticity.learning; }
-  void set_ltd_budget(std::uint64_t updates) noexcept { options_.ltd_budget_updates = updates; }
 
   const NetworkShape& shape() const noexcept { return shape_; }
   const NetworkParams& params() const noexcept { return params_; }
-  const FastNetworkOptions& options() const noexcept { return options_; }
   std::size_t substeps_per_step() const noexcept { return substeps_per_step_; }
   std::int64_t substeps_done() const noexcept { return substep_; }
 
@@ -60,7 +51,7 @@ class FastCerebellarNetwork {
   std::span<const std::uint8_t> dcn_spikes() const noexcept { return dcn_spikes_; }
   std::span<const GcSpike> last_gc_spikes() const noexcept { return {gc_spikes_.data(), gc_spike_count_}; }
   std::uint64_t ltd_history_overflows() const noexcept { return ltd_.overflows(); }
-  const LtdBudgetStats& ltd_stats() const noexcept { return ltd_.stats(); }
+  const LtdStats& ltd_stats() const noexcept { return ltd_.stats(); }
   // LTD synapse updates applied in the last step.
   std::uint64_t ltd_step_updates() const noexcept { return ltd_.step_updates(); }
 
@@ -77,7 +68,6 @@ class FastCerebellarNetwork {
 
   NetworkShape shape_;
   NetworkParams params_;
-  FastNetworkOptions options_;
   std::size_t substeps_per_step_ = 4;
   std::int64_t delay_substeps_ = 2;
   std::int64_t substep_ = 0;

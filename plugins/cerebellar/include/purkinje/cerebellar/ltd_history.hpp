@@ -1,11 +1,13 @@
-// The PF arrivals remembered for LTD and the depressions they owe, under a per-step budget.
+// The PF arrivals remembered for LTD, and the depressions a CF spike makes with them.
 //
 // A CF spike on PC i at substep s depresses w[gc][i] by beta k(lag) for every PF arrival of
-// gc inside the kernel's window (eq. 16). Each such spike is a job walking the arrival ring
-// from its substep backwards; jobs run first in, first out, and a step stops starting new
-// arrivals once its budget of synapse updates is spent, so a CF burst in every micro-complex
-// is spread over the next steps. Nothing is dropped: a deferred update applies the kernel
-// value of its own lag, and per synapse the updates keep the reference's order.
+// gc inside the kernel's window (eq. 16), applied in the step of the spike: nothing waits.
+// The reference walks the arrivals newest first and, per arrival, updates every PC of the
+// spike. Here each arrival also links to the previous one of the same cell, so one cell's
+// arrivals in the window are walked together: its row's synapses of the spiking PCs are
+// loaded once, take every update of that cell in the reference's order (one vector
+// operation for all PCs per arrival) and are stored once. Per synapse the sequence of float
+// operations is the reference's, so the weights are its own bit for bit.
 #pragma once
 
 #include <cstddef>
@@ -15,64 +17,65 @@
 
 namespace purkinje::cerebellar {
 
-struct LtdBudgetStats {
-  std::uint64_t updates = 0;           // synapse updates applied
-  std::uint64_t deferred_updates = 0;  // of these, applied in a later step than their CF spike
-  std::uint64_t max_delay_steps = 0;   // the longest a CF spike's updates waited
-  std::uint64_t overruns = 0;          // the job queue was full: a job ran past the budget
-  std::size_t pending_jobs = 0;
+struct LtdStats {
+  std::uint64_t updates = 0;  // synapse updates applied (one PF arrival x one CF spike)
+  // The fast engine applies every depression in the step of its CF spike, so these stay 0;
+  // they are kept for the reports that print them.
+  std::uint64_t deferred_updates = 0;
+  std::uint64_t max_delay_steps = 0;
 };
 
 class LtdHistory {
  public:
   LtdHistory() = default;
   // Off-RT. `kernel`: beta k(-lag dt) by lag in substeps, lags [min_lag, kernel.size() - 1].
-  LtdHistory(std::size_t capacity, std::vector<double> kernel, std::size_t min_lag, std::size_t pcs, float w_min,
-             std::size_t max_jobs);
+  LtdHistory(std::size_t capacity, std::vector<double> kernel, std::size_t min_lag, std::size_t gcs, std::size_t pcs,
+             float w_min);
 
   // RT: a PF of cell `gc` arrived at substep `s`.
   void record(std::uint32_t gc, std::int64_t s) noexcept;
-  // RT: the CFs of `pcs` arrived at substep `s`; queues their depression (when the queue is
-  // full, the oldest job first runs whole on `weights`).
-  void request(std::int64_t s, std::span<const std::uint32_t> pcs, float* weights) noexcept;
-  // RT: a new control step with `budget` synapse updates (0: no limit).
-  void begin_step(std::uint64_t budget) noexcept;
-  // RT: runs queued depressions on `weights` (w[gc * pcs + i]) while the step's budget lasts.
-  void drain(float* weights) noexcept;
-  // RT: runs every queued depression, then forgets the arrivals.
-  void finish_and_clear(float* weights) noexcept;
+  // RT: the CFs of `pcs` arrived at substep `s`: depresses `weights` (w[gc * pcs + i]).
+  void depress(std::int64_t s, std::span<const std::uint32_t> pcs, float* weights) noexcept;
+  // RT: a new control step (step_updates() counts from here).
+  void begin_step() noexcept { step_updates_ = 0; }
+  // RT: forgets every arrival.
+  void clear() noexcept;
 
-  bool pending() const noexcept { return jobs_ != 0; }
   std::uint64_t overflows() const noexcept { return overflows_; }
-  const LtdBudgetStats& stats() const noexcept { return stats_; }
-  std::uint64_t step_updates() const noexcept { return used_; }
+  const LtdStats& stats() const noexcept { return stats_; }
+  std::uint64_t step_updates() const noexcept { return step_updates_; }
 
  private:
   struct Arrival {
     std::uint32_t gc;
+    std::uint32_t previous_slot;  // where the cell's previous arrival sits in the ring
     std::int64_t substep;
+    std::int64_t previous;  // absolute index of the cell's previous arrival, -1: none
   };
-  struct Job {
-    std::int64_t substep = 0;
-    std::uint64_t step = 0;
-    std::size_t pc_count = 0;
-    std::int64_t next = -1;  // absolute index of the next arrival to visit (walking back)
+  struct Cell {
+    std::uint32_t gc, first_dw, n_dws;  // its arrivals' updates: dws_[first_dw, first_dw + n_dws)
   };
-  // Runs the oldest job; false when the budget stopped it first.
-  bool run_front(float* weights, bool bounded) noexcept;
+  // The spike's PCs ascending, each once, with how often it spiked (the reference applies a
+  // repeated PC's update once per repetition); the number of distinct PCs.
+  std::size_t sort_pcs(std::span<const std::uint32_t> pcs) noexcept;
+  std::size_t collect_arrivals(std::int64_t s) noexcept;
 
   std::vector<Arrival> ring_;
   std::int64_t recorded_ = 0;  // arrivals ever recorded; arrival a sits at a % capacity
-  std::vector<double> kernel_;
-  std::vector<float> kernel_f_;  // the same, as the float the weights add
+  std::int64_t valid_from_ = 0;  // the first arrival since clear()
+  std::vector<std::int64_t> last_;  // per GC: absolute index of its newest arrival, -1: none
+  std::vector<std::uint32_t> seen_;  // per GC: the spike (stamp) that walked it last
+  std::uint32_t stamp_ = 0;
+  std::vector<float> kernel_f_;  // beta k as the float the weights add
   std::size_t min_lag_ = 0, max_lag_ = 0, pcs_ = 0;
   float w_min_ = 0.0f;
-  std::vector<Job> queue_;
-  std::vector<std::uint32_t> queue_pcs_;  // pcs_ slots per job
-  std::size_t front_ = 0, jobs_ = 0;
-  std::uint64_t step_ = 0, budget_ = 0, used_ = 0;
-  std::uint64_t overflows_ = 0;
-  LtdBudgetStats stats_;
+  std::vector<std::uint32_t> spike_pcs_, repeats_;
+  std::uint32_t max_repeats_ = 1;
+  std::vector<Cell> cells_;  // the cells with arrivals in a spike's window (one per arrival at most)
+  std::vector<float> dws_;   // their arrivals' updates (one per arrival in the ring at most)
+  std::vector<float> synapses_;  // rows' synapses of the spiking PCs, gathered
+  std::uint64_t overflows_ = 0, step_updates_ = 0;
+  LtdStats stats_;
 };
 
 }  // namespace purkinje::cerebellar
