@@ -13,13 +13,21 @@ add_library(purkinje_cerebellum STATIC
   src/memory_need.cpp
   src/dcn_raster.cpp
   src/step_worker.cpp
+  src/vector_kernels.cpp
 )
+# The AVX-512 kernels (x86-64 only; picked at run time when the CPU has AVX-512F). Without
+# contraction, as the baseline compiler that builds the reference emits no FMA.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+  target_sources(purkinje_cerebellum PRIVATE src/vector_kernels_avx512.cpp)
+  target_compile_definitions(purkinje_cerebellum PRIVATE PURKINJE_AVX512_KERNELS)
+  set_source_files_properties(src/vector_kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+endif()
 target_include_directories(purkinje_cerebellum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(purkinje_cerebellum PUBLIC purkinje::plugin_api PRIVATE Threads::Threads)
 set_target_properties(purkinje_cerebellum PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Lets GCC if-convert the granule loop's selects around a division and vectorise it; the
 # network never relies on floating-point traps.
-set_source_files_properties(src/cerebellar_network.cpp src/fast_network.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+set_source_files_properties(src/cerebellar_network.cpp src/vector_kernels.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 add_library(purkinje::cerebellum ALIAS purkinje_cerebellum)
 
 # `purkinje bench cerebellum` (the app links it): the controller alone on the circle task.

@@ -17,7 +17,7 @@ target_link_libraries(test_cerebellar_realtime PRIVATE purkinje_cerebellum purki
 gtest_discover_tests(test_cerebellar_realtime TEST_PREFIX "cerebellar." DISCOVERY_TIMEOUT 60)
 
 # The fast engine against the reference, side by side (seconds).
-add_executable(test_cerebellar_fast test_fast_network.cpp)
+add_executable(test_cerebellar_fast test_fast_network.cpp test_vector_kernels.cpp)
 target_link_libraries(test_cerebellar_fast PRIVATE purkinje_cerebellum GTest::gtest_main)
 gtest_discover_tests(test_cerebellar_fast TEST_PREFIX "cerebellar." DISCOVERY_TIMEOUT 60)
 

@@ -5,16 +5,15 @@
 
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <vector>
 
 #include "controller_fixture.hpp"
-#include "purkinje/cerebellar/branchless_exp.hpp"
 #include "purkinje/cerebellar/cerebellar_controller.hpp"
 #include "purkinje/cerebellar/cerebellar_network.hpp"
 #include "purkinje/cerebellar/climbing_fibre_encoder.hpp"
 #include "purkinje/cerebellar/fast_network.hpp"
 #include "purkinje/cerebellar/mossy_fibre_encoder.hpp"
+#include "purkinje/cerebellar/vector_kernels.hpp"
 #include "purkinje/cerebellar/xoshiro.hpp"
 
 namespace {
@@ -23,18 +22,6 @@ using namespace purkinje;
 using namespace purkinje::cerebellar;
 
 constexpr double kPi = 3.14159265358979323846;
-
-TEST(BranchlessExp, WithinTwoUlpOfStdExpOverTheRangeTheNetworkUses) {
-  // PC/DCN membrane factors: -dt G / C in [-50, 0]; the NMDA block: -0.062 V in [-7, 7].
-  double worst = 0.0;
-  for (double x = -60.0; x <= 10.0; x += 1.0 / 4096.0 + 1e-9) {
-    const double ref = std::exp(x), got = branchless_exp(x);
-    worst = std::max(worst, std::abs(got - ref) / (std::nextafter(ref, 2 * ref) - ref));
-  }
-  EXPECT_LE(worst, 2.0);
-  EXPECT_EQ(branchless_exp(0.0), 1.0);
-  std::printf("branchless_exp: worst %.2f ulp from std::exp on [-60, 10]\n", worst);
-}
 
 // The circle task's kind of input: per joint a 2 s sine over its field range for the desired
 // state, the actual state lagging it by 50 ms with noise, and the error this makes.
@@ -80,9 +67,9 @@ double max_abs_diff(std::span<const double> a, std::span<const double> b) {
 // counts and DCN spikes; at the end the same GC potentials and weights, bit for bit. PC and
 // DCN potentials differ by rounding only (one reciprocal, SIMD): a potential of tens of mV
 // resolves 1e-14 mV in double, so 1e-9 mV allows rounding and nothing else.
-void expect_same_spike_trains(const NetworkShape& shape, long steps) {
+void expect_same_spike_trains(const NetworkShape& shape, long steps, const VectorKernels& kernels = best_kernels()) {
   CerebellarNetwork ref(shape, NetworkParams{});
-  FastCerebellarNetwork fast(shape, NetworkParams{});
+  FastCerebellarNetwork fast(shape, NetworkParams{}, kernels);
   Drive drive(shape);
   double worst_pc = 0.0, worst_dcn = 0.0;
   std::size_t max_classes = 0;
@@ -118,15 +105,20 @@ void expect_same_spike_trains(const NetworkShape& shape, long steps) {
   EXPECT_GT(t.dcn, 1000u);
   EXPECT_GT(fast.granule_rekeyed_cells(), 0u);  // the fibres moved: classes split and merged
   EXPECT_EQ(fast.ltd_stats().deferred_updates, 0u);
-  std::printf("%ld steps: spikes gc %llu pc %llu dcn %llu cf %llu; max |dV| pc %.2e dcn %.2e mV; "
+  std::printf("%s kernels, %ld steps: spikes gc %llu pc %llu dcn %llu cf %llu; max |dV| pc %.2e dcn %.2e mV; "
               "<= %zu GC classes of %zu cells; %llu cells re-keyed\n",
-              steps, static_cast<unsigned long long>(t.gc), static_cast<unsigned long long>(t.pc),
+              kernels.name, steps, static_cast<unsigned long long>(t.gc), static_cast<unsigned long long>(t.pc),
               static_cast<unsigned long long>(t.dcn), static_cast<unsigned long long>(t.cf), worst_pc, worst_dcn,
               max_classes, shape.gc_count(), static_cast<unsigned long long>(fast.granule_rekeyed_cells()));
 }
 
 TEST(FastNetwork, SameSpikeTrainsAsTheReferenceForTenSecondsOfCircleInput) {
   expect_same_spike_trains(NetworkShape{6, 6, 10}, 5000);  // 7,776 GC, 120 PC: every layer, reduced
+}
+
+// The same with the portable loops, which a CPU without AVX-512 (and aarch64) runs.
+TEST(FastNetwork, SameSpikeTrainsAsTheReferenceWithThePortableKernels) {
+  expect_same_spike_trains(NetworkShape{6, 6, 10}, 5000, portable_kernels());
 }
 
 // The paper's sizes (10 fields per variable, 60,000 GC, 600 PC): the grouping of 100 pairs

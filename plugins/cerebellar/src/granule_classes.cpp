@@ -7,8 +7,8 @@
 namespace purkinje::cerebellar {
 namespace {
 
-// Classes a joint may hold before its classes of equal state and input are merged.
-constexpr std::size_t kMinCanonicalLimit = 64;
+// Class slots a joint may use before its classes of equal state and input are merged.
+constexpr std::size_t kMinSlotLimit = 64;
 // A re-keying or merging pass meets tens of keys, rarely thousands: it starts in a table that
 // stays in L1 (24 kB) and moves to the worst-case one (768 kB at full size) when half full.
 constexpr std::size_t kSmallTableSlots = 1024;
@@ -57,8 +57,9 @@ std::size_t slot_hash(std::uint64_t a, std::uint64_t b) noexcept {
 
 }  // namespace
 
-GranuleClasses::GranuleClasses(const NetworkShape& shape, const LifStepper& granule, double mf_gc_ns)
-    : shape_(shape), granule_(granule), mf_gc_ns_(mf_gc_ns) {
+GranuleClasses::GranuleClasses(const NetworkShape& shape, const LifStepper& granule, double mf_gc_ns,
+                               const VectorKernels& kernels)
+    : shape_(shape), granule_(granule), kernels_(kernels), mf_gc_ns_(mf_gc_ns) {
   m_ = shape.mf_per_variable;
   mm_ = m_ * m_;
   cells_per_joint_ = mm_ * mm_;
@@ -85,44 +86,42 @@ GranuleClasses::GranuleClasses(const NetworkShape& shape, const LifStepper& gran
   cand_len_.assign(mm_, 0);
   stay_.assign(mm_, 0);
 
-  // Every non-empty class holds a cell: at most one class per cell, plus one being made.
-  const std::size_t capacity = n_gc + shape.joints;
+  // Before a re-keying pass a joint uses at most cells + kMinSlotLimit slots (the limit
+  // compacts it); the pass adds at most one class per cell it moves.
+  slot_capacity_ = 2 * cells_per_joint_ + kMinSlotLimit;
+  const std::size_t capacity = shape.joints * slot_capacity_;
   v_mv_.assign(capacity, 0.0f);
   refractory_.assign(capacity, 0);
-  for (auto* v : {&rep_ab_, &rep_cd_, &count_, &live_pos_, &free_}) v->assign(capacity, 0);
-  head_.assign(capacity, -1);
-  live_.assign(shape.joints * (cells_per_joint_ + 1), 0);
-  live_count_.assign(shape.joints, 0);
-  canonical_limit_.assign(shape.joints, kMinCanonicalLimit);
+  for (auto* v : {&rep_ab_, &rep_cd_, &count_, &new_slot_}) v->assign(capacity, 0);
+  moved_.assign(capacity, Moved{});
+  slots_.assign(shape.joints, 0);
+  live_.assign(shape.joints, 0);
+  slot_limit_.assign(shape.joints, kMinSlotLimit);
   cls_.assign(n_gc, 0);
-  next_.assign(n_gc, -1);
-  prev_.assign(n_gc, -1);
   std::size_t table = 16;
   while (table < 2 * cells_per_joint_) table *= 2;
   table_.assign(table, KeySlot{});
   table_mask_ = table - 1;
   small_table_.assign(std::min<std::size_t>(table, kSmallTableSlots), KeySlot{});
   keys_mask_ = small_table_.size() - 1;
-  fired_classes_.assign(cells_per_joint_ + 1, 0);
+  fired_slots_.assign(slot_capacity_, 0);
+  slot_fired_.assign(slot_capacity_, 0);
+  row_group_fired_.assign(mm_, 0);
+  col_group_fired_.assign(mm_, 0);
   fired_.assign(n_gc, 0);
   reset();
 }
 
 void GranuleClasses::reset() noexcept {
   std::fill(trace_ns_.begin(), trace_ns_.end(), 0.0);
-  free_size_ = free_.size();
-  for (std::size_t k = 0; k < free_size_; ++k) free_[k] = static_cast<std::uint32_t>(free_size_ - 1 - k);
   const auto el = static_cast<float>(granule_.p.el_mv);
   for (std::size_t j = 0; j < shape_.joints; ++j) {
-    live_count_[j] = 0;
-    canonical_limit_[j] = kMinCanonicalLimit;
-    const auto base = static_cast<std::uint32_t>(j * mm_);
-    const std::uint32_t c = new_class(j, el, 0, base, base);
-    const std::size_t first = j * cells_per_joint_;
-    for (std::size_t g = first + cells_per_joint_; g-- > first;) {
-      cls_[g] = c;
-      link(static_cast<std::uint32_t>(g), c);
-    }
+    slots_[j] = live_[j] = 0;
+    slot_limit_[j] = kMinSlotLimit;
+    const std::uint32_t c = new_class(j, el, 0, 0, 0);
+    count_[c] = static_cast<std::uint32_t>(cells_per_joint_);
+    std::fill_n(cls_.begin() + static_cast<std::ptrdiff_t>(j * cells_per_joint_), cells_per_joint_, c);
+    const std::size_t base = j * mm_;
     for (std::size_t k = 0; k < mm_; ++k) prev_row_group_[base + k] = prev_col_group_[base + k] = 0;
     prev_row_first_[base] = prev_col_first_[base] = 0;
     row_groups_[j] = col_groups_[j] = 1;
@@ -133,7 +132,7 @@ void GranuleClasses::reset() noexcept {
 
 std::size_t GranuleClasses::class_count() const noexcept {
   std::size_t n = 0;
-  for (std::size_t c : live_count_) n += c;
+  for (std::size_t c : live_) n += c;
   return n;
 }
 
@@ -149,9 +148,9 @@ std::span<const std::uint32_t> GranuleClasses::advance() noexcept {
                                        &col_first_[base], &prev_col_first_[base], &col_moves_[base], col_groups_[j],
                                        &col_first_row_[base]);
     if (rows_split || cols_split) rekey_movers(j);
-    if (live_count_[j] > canonical_limit_[j]) {
-      merge_equal_classes(j);
-      canonical_limit_[j] = std::max(kMinCanonicalLimit, live_count_[j] + live_count_[j] / 16);
+    if (slots_[j] > slot_limit_[j]) {
+      merge_and_compact(j);
+      slot_limit_[j] = std::min(cells_per_joint_ + kMinSlotLimit, std::max(kMinSlotLimit, live_[j] + live_[j] / 16));
     }
     update_classes(j);
     std::copy_n(&row_group_[base], mm_, &prev_row_group_[base]);
@@ -268,14 +267,17 @@ void GranuleClasses::rekey_movers(std::size_t j) noexcept {
   const std::uint8_t* row_moves = &row_moves_[base];
   const std::uint8_t* col_moves = &col_moves_[base];
   // A class keeps its staying members: the first row (column) of its old group stays.
-  const std::uint32_t* live = &live_[j * (cells_per_joint_ + 1)];
-  for (std::size_t i = 0; i < live_count_[j]; ++i) {
-    const std::uint32_t c = live[i];
-    const std::size_t ab = rep_ab_[c] - base, cd = rep_cd_[c] - base;
-    if (row_moves[ab]) rep_ab_[c] = static_cast<std::uint32_t>(base + prev_row_first_[base + prev_row_group_[base + ab]]);
-    if (col_moves[cd]) rep_cd_[c] = static_cast<std::uint32_t>(base + prev_col_first_[base + prev_col_group_[base + cd]]);
+  const std::size_t first_slot = j * slot_capacity_;
+  for (std::size_t c = first_slot; c < first_slot + slots_[j]; ++c) {
+    const std::uint32_t ab = rep_ab_[c], cd = rep_cd_[c];
+    if (row_moves[ab]) rep_ab_[c] = prev_row_first_[base + prev_row_group_[base + ab]];
+    if (col_moves[cd]) rep_cd_[c] = prev_col_first_[base + prev_col_group_[base + cd]];
   }
   next_table_stamp();
+  if (++pass_ == 0) {
+    std::fill(moved_.begin(), moved_.end(), Moved{});
+    pass_ = 1;
+  }
   const std::size_t first = j * cells_per_joint_;
   for (std::size_t ab = 0; ab < mm_; ++ab) {
     if (!row_moves[ab]) continue;
@@ -290,6 +292,28 @@ void GranuleClasses::rekey_movers(std::size_t j) noexcept {
         rekey(j, static_cast<std::uint32_t>(first + ab * mm_ + cd), static_cast<std::uint32_t>(ab),
               static_cast<std::uint32_t>(cd));
   }
+}
+
+// The cells of one old class and one new (row, column group) go to one new class: after
+// the first of them, the rest find it by the old class alone.
+void GranuleClasses::rekey(std::size_t j, std::uint32_t cell, std::uint32_t ab, std::uint32_t cd) noexcept {
+  const std::uint32_t c = cls_[cell];
+  const std::uint64_t groups = groups_key(j, ab, cd);
+  Moved& moved = moved_[c];
+  if (moved.stamp != pass_ || moved.groups != groups) {
+    const std::uint64_t state = state_key(c);
+    KeySlot& slot = find_slot(state, groups);
+    std::uint32_t n = slot.cls;
+    if (slot.stamp != stamp_) {
+      n = new_class(j, v_mv_[c], refractory_[c], ab, cd);
+      insert_slot(slot, state, groups, n);
+    }
+    moved = {groups, n, pass_};
+  }
+  cls_[cell] = moved.cls;
+  ++count_[moved.cls];
+  if (--count_[c] == 0) --live_[j];
+  ++rekeyed_;
 }
 
 void GranuleClasses::next_table_stamp() noexcept {
@@ -320,145 +344,108 @@ void GranuleClasses::insert_slot(KeySlot& slot, std::uint64_t state, std::uint64
     if (s.stamp == stamp_) find_slot(s.state, s.groups) = s;
 }
 
-// Every member of a class has the class's row and column groups, so two classes of joint j
-// with the same state and groups compute the same from now on: one takes the other's members
-// (a write per member, no re-keying), so the class count falls back to the distinct states.
-void GranuleClasses::merge_equal_classes(std::size_t j) noexcept {
-  next_table_stamp();
-  std::uint32_t* live = &live_[j * (cells_per_joint_ + 1)];
-  for (std::size_t i = 0; i < live_count_[j];) {
-    const std::uint32_t c = live[i];
-    const std::uint64_t state = (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(v_mv_[c])) << 32) |
-                                static_cast<std::uint32_t>(refractory_[c]);
-    const std::uint64_t groups = (static_cast<std::uint64_t>(row_group_[rep_ab_[c]]) << 32) | col_group_[rep_cd_[c]];
-    KeySlot& slot = find_slot(state, groups);
-    if (slot.stamp != stamp_) {
-      insert_slot(slot, state, groups, c);
-      ++i;
-      continue;
-    }
-    std::uint32_t into = slot.cls, gone = c;
-    if (count_[c] > count_[into]) {
-      // Keep the larger class and walk the smaller list (a cache miss per member): the two
-      // swap places in live, so the one freed is still the one at position i.
-      const std::uint32_t p = live_pos_[into];
-      live[p] = c;
-      live_pos_[c] = p;
-      live[i] = into;
-      live_pos_[into] = static_cast<std::uint32_t>(i);
-      slot.cls = c;
-      gone = into;
-      into = c;
-    }
-    std::int32_t last = -1;
-    for (std::int32_t cell = head_[gone]; cell >= 0; cell = next_[static_cast<std::size_t>(cell)]) {
-      cls_[static_cast<std::size_t>(cell)] = into;
-      last = cell;
-    }
-    if (last >= 0) {  // splice gone's list in front of into's
-      next_[static_cast<std::size_t>(last)] = head_[into];
-      if (head_[into] >= 0) prev_[static_cast<std::size_t>(head_[into])] = last;
-      head_[into] = head_[gone];
-      count_[into] += count_[gone];
-    }
-    head_[gone] = -1;
-    count_[gone] = 0;
-    free_class(j, gone);  // live[i] now holds another class: look at it next
-  }
+std::uint64_t GranuleClasses::state_key(std::uint32_t c) const noexcept {
+  return (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(v_mv_[c])) << 32) |
+         static_cast<std::uint32_t>(refractory_[c]);
 }
 
-void GranuleClasses::rekey(std::size_t j, std::uint32_t cell, std::uint32_t ab, std::uint32_t cd) noexcept {
-  const std::size_t base = j * mm_;
-  const std::uint32_t c = cls_[cell];
-  const std::uint64_t state = (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(v_mv_[c])) << 32) |
-                              static_cast<std::uint32_t>(refractory_[c]);
-  const std::uint64_t groups = (static_cast<std::uint64_t>(row_group_[base + ab]) << 32) | col_group_[base + cd];
-  KeySlot& slot = find_slot(state, groups);
-  std::uint32_t n;
-  if (slot.stamp == stamp_) {
-    n = slot.cls;
-  } else {
-    n = new_class(j, v_mv_[c], refractory_[c], static_cast<std::uint32_t>(base + ab),
-                  static_cast<std::uint32_t>(base + cd));
-    insert_slot(slot, state, groups, n);
+std::uint64_t GranuleClasses::groups_key(std::size_t j, std::uint32_t ab, std::uint32_t cd) const noexcept {
+  return (static_cast<std::uint64_t>(row_group_[j * mm_ + ab]) << 32) | col_group_[j * mm_ + cd];
+}
+
+// Every member of a class has the class's row and column groups, so two classes of joint j
+// with the same state and groups compute the same from now on: they become one, the empty
+// slots go, and the rest close up in their order (one pass over the joint's cells).
+void GranuleClasses::merge_and_compact(std::size_t j) noexcept {
+  next_table_stamp();
+  const auto first_slot = static_cast<std::uint32_t>(j * slot_capacity_);
+  std::uint32_t kept = first_slot;
+  for (std::uint32_t c = first_slot; c < first_slot + slots_[j]; ++c) {
+    if (count_[c] == 0) continue;
+    const std::uint64_t state = state_key(c), groups = groups_key(j, rep_ab_[c], rep_cd_[c]);
+    KeySlot& slot = find_slot(state, groups);
+    if (slot.stamp == stamp_) {
+      new_slot_[c] = slot.cls;
+      count_[slot.cls] += count_[c];
+      continue;
+    }
+    insert_slot(slot, state, groups, kept);
+    new_slot_[c] = kept;  // kept <= c: its old content was read before
+    v_mv_[kept] = v_mv_[c];
+    refractory_[kept] = refractory_[c];
+    rep_ab_[kept] = rep_ab_[c];
+    rep_cd_[kept] = rep_cd_[c];
+    count_[kept] = count_[c];
+    ++kept;
   }
-  unlink(cell, c);
-  link(cell, n);
-  cls_[cell] = n;
-  if (count_[c] == 0) free_class(j, c);
-  ++rekeyed_;
+  slots_[j] = live_[j] = kept - first_slot;
+  std::uint32_t* const cells = &cls_[j * cells_per_joint_];
+  for (std::size_t k = 0; k < cells_per_joint_; ++k) cells[k] = new_slot_[cells[k]];
 }
 
 std::uint32_t GranuleClasses::new_class(std::size_t j, float v, std::int32_t r, std::uint32_t ab,
                                         std::uint32_t cd) noexcept {
-  const std::uint32_t c = free_[--free_size_];
+  const auto c = static_cast<std::uint32_t>(j * slot_capacity_ + slots_[j]++);
   v_mv_[c] = v;
   refractory_[c] = r;
   rep_ab_[c] = ab;
   rep_cd_[c] = cd;
   count_[c] = 0;
-  head_[c] = -1;
-  live_pos_[c] = static_cast<std::uint32_t>(live_count_[j]);
-  live_[j * (cells_per_joint_ + 1) + live_count_[j]++] = c;
+  ++live_[j];
   return c;
 }
 
-void GranuleClasses::free_class(std::size_t j, std::uint32_t c) noexcept {
-  std::uint32_t* live = &live_[j * (cells_per_joint_ + 1)];
-  const std::uint32_t last = live[--live_count_[j]];
-  live[live_pos_[c]] = last;
-  live_pos_[last] = live_pos_[c];
-  free_[free_size_++] = c;
-}
-
-void GranuleClasses::link(std::uint32_t cell, std::uint32_t c) noexcept {
-  next_[cell] = head_[c];
-  prev_[cell] = -1;
-  if (head_[c] >= 0) prev_[static_cast<std::size_t>(head_[c])] = static_cast<std::int32_t>(cell);
-  head_[c] = static_cast<std::int32_t>(cell);
-  ++count_[c];
-}
-
-void GranuleClasses::unlink(std::uint32_t cell, std::uint32_t c) noexcept {
-  const std::int32_t p = prev_[cell], n = next_[cell];
-  if (p >= 0)
-    next_[static_cast<std::size_t>(p)] = n;
-  else
-    head_[c] = n;
-  if (n >= 0) prev_[static_cast<std::size_t>(n)] = p;
-  --count_[c];
-}
-
-// The reference's cell update, once per class.
 void GranuleClasses::update_classes(std::size_t j) noexcept {
   const LifParams& p = granule_.p;
-  const auto gl = static_cast<float>(p.gl_ns), gl_el = static_cast<float>(p.gl_ns * p.el_mv);
-  const auto e_exc = static_cast<float>(p.e_exc_mv), el = static_cast<float>(p.el_mv);
-  const auto vthr = static_cast<float>(p.vthr_mv);
-  const std::uint32_t* live = &live_[j * (cells_per_joint_ + 1)];
-  const std::size_t n = live_count_[j];
-  std::size_t n_fired = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t c = live[i];
-    const std::uint32_t ab = rep_ab_[c], cd = rep_cd_[c];
-    const float g_ab = g_ab_[ab], f_ab = f_ab_[ab];
-    const float g = g_ab + g_cd_[cd];
-    const float v_inf = (gl_el + g * e_exc) / (gl + g);
-    const float v_new = v_inf + (v_mv_[c] - v_inf) * (f_ab * f_cd_[cd]);
-    const std::int32_t held = refractory_[c] > 0;
-    v_mv_[c] = held ? el : v_new;
-    refractory_[c] -= held;
-    if (v_mv_[c] >= vthr) fired_classes_[n_fired++] = c;
-  }
-  const std::size_t start = fired_count_;
+  const std::size_t base = j * mm_, first_slot = j * slot_capacity_;
+  GranuleStep step;
+  step.g_ab = &g_ab_[base];
+  step.f_ab = &f_ab_[base];
+  step.g_cd = &g_cd_[base];
+  step.f_cd = &f_cd_[base];
+  step.gl = static_cast<float>(p.gl_ns);
+  step.gl_el = static_cast<float>(p.gl_ns * p.el_mv);
+  step.e_exc = static_cast<float>(p.e_exc_mv);
+  step.el = static_cast<float>(p.el_mv);
+  step.vthr = static_cast<float>(p.vthr_mv);
+  const std::size_t n_fired =
+      kernels_.advance_granule_classes(step, slots_[j], &v_mv_[first_slot], &refractory_[first_slot],
+                                       &rep_ab_[first_slot], &rep_cd_[first_slot], fired_slots_.data());
+  if (n_fired != 0) emit_fired(j, n_fired);
+}
+
+// The cells of the classes that fired, ascending: they lie in the rows of their row groups
+// and the columns of their column groups.
+void GranuleClasses::emit_fired(std::size_t j, std::size_t n_fired) noexcept {
+  const std::size_t base = j * mm_, first_slot = j * slot_capacity_;
+  const auto el = static_cast<float>(granule_.p.el_mv);
   for (std::size_t k = 0; k < n_fired; ++k) {
-    const std::uint32_t c = fired_classes_[k];
+    const std::uint32_t local = fired_slots_[k], c = static_cast<std::uint32_t>(first_slot + local);
     v_mv_[c] = el;
     refractory_[c] = granule_.refractory_substeps;
-    for (std::int32_t cell = head_[c]; cell >= 0; cell = next_[static_cast<std::size_t>(cell)])
-      fired_[fired_count_++] = static_cast<std::uint32_t>(cell);
+    if (count_[c] == 0) continue;  // an emptied slot: no cell names it
+    slot_fired_[local] = 1;
+    row_group_fired_[row_group_[base + rep_ab_[c]]] = 1;
+    col_group_fired_[col_group_[base + rep_cd_[c]]] = 1;
   }
-  std::sort(fired_.begin() + static_cast<std::ptrdiff_t>(start), fired_.begin() + static_cast<std::ptrdiff_t>(fired_count_));
+  const std::uint32_t* rows = &row_group_[base];
+  const std::uint32_t* cols = &col_group_[base];
+  const std::uint32_t* cells = &cls_[j * cells_per_joint_];
+  const auto first_gc = static_cast<std::uint32_t>(j * cells_per_joint_);
+  for (std::size_t ab = 0; ab < mm_; ++ab) {
+    if (!row_group_fired_[rows[ab]]) continue;
+    for (std::size_t cd = 0; cd < mm_; ++cd) {
+      const std::size_t k = ab * mm_ + cd;
+      if (col_group_fired_[cols[cd]] && slot_fired_[cells[k] - first_slot])
+        fired_[fired_count_++] = first_gc + static_cast<std::uint32_t>(k);
+    }
+  }
+  for (std::size_t k = 0; k < n_fired; ++k) {
+    const std::uint32_t local = fired_slots_[k], c = static_cast<std::uint32_t>(first_slot + local);
+    slot_fired_[local] = 0;
+    row_group_fired_[row_group_[base + rep_ab_[c]]] = 0;
+    col_group_fired_[col_group_[base + rep_cd_[c]]] = 0;
+  }
 }
 
 }  // namespace purkinje::cerebellar

@@ -3,8 +3,8 @@
 //
 // - Granule layer: one update per class of identical cells (granule_classes.hpp), bit for
 //   bit the reference's.
-// - PC and DCN: the reference's scheme in branch-free loops with branchless_exp(), so they
-//   vectorise; potentials differ from the reference's by rounding only.
+// - PC and DCN: the reference's scheme in branch-free vector loops (vector_kernels.hpp);
+//   potentials differ from the reference's by rounding only.
 // - LTD: every depression in the step of its CF spike, one cell's arrivals at a time
 //   (ltd_history.hpp); the weights are the reference's bit for bit.
 #pragma once
@@ -21,13 +21,16 @@
 #include "purkinje/cerebellar/network_params.hpp"
 #include "purkinje/cerebellar/network_shape.hpp"
 #include "purkinje/cerebellar/spike_delay_line.hpp"
+#include "purkinje/cerebellar/vector_kernels.hpp"
 
 namespace purkinje::cerebellar {
 
 class FastCerebellarNetwork {
  public:
   // Off-RT: sizes every buffer; throws std::invalid_argument on inconsistent parameters.
-  FastCerebellarNetwork(const NetworkShape& shape, const NetworkParams& params);
+  // `kernels`: the vector loops (the widest this CPU runs unless a test asks for others).
+  FastCerebellarNetwork(const NetworkShape& shape, const NetworkParams& params,
+                        const VectorKernels& kernels = best_kernels());
 
   // RT: one control step, as CerebellarNetwork::step. Allocates nothing.
   void step(std::span<const std::uint32_t> mf_spikes, std::span<const std::uint32_t> cf_spikes) noexcept;
@@ -68,6 +71,7 @@ class FastCerebellarNetwork {
 
   NetworkShape shape_;
   NetworkParams params_;
+  VectorKernels kernels_;
   std::size_t substeps_per_step_ = 4;
   std::int64_t delay_substeps_ = 2;
   std::int64_t substep_ = 0;
@@ -75,11 +79,11 @@ class FastCerebellarNetwork {
   GranuleClasses granule_;
   double dcn_mf_ampa_ns_ = 0.0;
 
-  // Refractory substeps and spike flags held as doubles (whole numbers): with one type and
-  // arithmetic in place of branches, GCC vectorises the PC and DCN loops.
+  // Refractory substeps held as doubles (whole numbers): one type in the vector loops.
   std::vector<double> pc_v_mv_, pc_ampa_ns_, pc_refractory_;
   std::vector<double> dcn_v_mv_, dcn_ampa_ns_, dcn_nmda_ns_, dcn_gaba_ns_, dcn_refractory_;
-  std::vector<double> fired_;
+  std::vector<double> scratch_;
+  std::vector<std::uint32_t> pc_fired_;
 
   std::vector<float> weights_;
   SpikeDelayLine mf_line_, cf_line_, pf_line_, pc_line_;

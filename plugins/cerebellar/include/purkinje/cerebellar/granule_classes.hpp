@@ -10,9 +10,15 @@
 // cd) by value does not split. A split happens when a fibre starts firing (or, rarely, when a
 // rounding coincidence ends): only the cells of rows and columns that left their group are
 // re-keyed, by (state, new groups), so cells that converged to the same state merge. When a
-// joint's class count doubles, its classes of equal state and groups merge (a write per
-// member, no re-keying). With one active fibre per subgroup a joint's 10^4 cells fall into
+// joint's class slots grow by 1/16, its classes of equal state and groups merge and the
+// slots are compacted. With one active fibre per subgroup a joint's 10^4 cells fall into
 // tens of classes. The partition is checked first against the last one (usually unchanged).
+//
+// Lists-free: a cell holds its class's slot, nothing more. A class's state sits in its slot,
+// slots in update order (one vector pass over a joint's slots, vector_kernels.hpp). Every
+// member of a class lies in the rows of its row group and the columns of its column group,
+// so a firing class's cells are found by scanning those rows, already in ascending order;
+// a re-keyed cell's new class is looked up by its old one (the same for most of a row).
 #pragma once
 
 #include <cstddef>
@@ -22,6 +28,7 @@
 
 #include "purkinje/cerebellar/lif_neuron.hpp"
 #include "purkinje/cerebellar/network_shape.hpp"
+#include "purkinje/cerebellar/vector_kernels.hpp"
 
 namespace purkinje::cerebellar {
 
@@ -29,7 +36,8 @@ class GranuleClasses {
  public:
   GranuleClasses() = default;
   // Off-RT: sizes every buffer for the worst case (every cell its own class).
-  GranuleClasses(const NetworkShape& shape, const LifStepper& granule, double mf_gc_ns);
+  GranuleClasses(const NetworkShape& shape, const LifStepper& granule, double mf_gc_ns,
+                 const VectorKernels& kernels = best_kernels());
 
   // RT: all cells at rest in one class per joint, fibre traces zero.
   void reset() noexcept;
@@ -56,19 +64,20 @@ class GranuleClasses {
                   std::size_t& n_groups, std::uint32_t* first_row) noexcept;
   void next_group_stamp() noexcept;
   void rekey_movers(std::size_t j) noexcept;
+  void rekey(std::size_t j, std::uint32_t cell, std::uint32_t ab, std::uint32_t cd) noexcept;
   void next_table_stamp() noexcept;
   KeySlot& find_slot(std::uint64_t state, std::uint64_t groups) noexcept;
   void insert_slot(KeySlot& slot, std::uint64_t state, std::uint64_t groups, std::uint32_t cls) noexcept;
-  void merge_equal_classes(std::size_t j) noexcept;
-  void rekey(std::size_t j, std::uint32_t cell, std::uint32_t ab, std::uint32_t cd) noexcept;
+  std::uint64_t state_key(std::uint32_t c) const noexcept;
+  std::uint64_t groups_key(std::size_t j, std::uint32_t ab, std::uint32_t cd) const noexcept;
+  void merge_and_compact(std::size_t j) noexcept;
   std::uint32_t new_class(std::size_t j, float v, std::int32_t r, std::uint32_t ab, std::uint32_t cd) noexcept;
-  void free_class(std::size_t j, std::uint32_t c) noexcept;
-  void link(std::uint32_t cell, std::uint32_t c) noexcept;
-  void unlink(std::uint32_t cell, std::uint32_t c) noexcept;
   void update_classes(std::size_t j) noexcept;
+  void emit_fired(std::size_t j, std::size_t n_fired) noexcept;
 
   NetworkShape shape_;
   LifStepper granule_;
+  VectorKernels kernels_;
   double mf_gc_ns_ = 0.18;
   double leak_ = 1.0;
   std::size_t m_ = 0, mm_ = 0, cells_per_joint_ = 0;
@@ -97,18 +106,24 @@ class GranuleClasses {
   std::vector<std::size_t> cand_len_;
   std::vector<std::uint32_t> stay_;
 
-  // Classes (global ids): state, a representative row and column (global pair index),
-  // member count and list head. Cells: class id and a doubly linked member list.
+  // Class slots: joint j owns [j * slot_capacity_, (j + 1) * slot_capacity_), used up to
+  // slots_[j]; a slot whose count fell to 0 stays until the next compaction (it may be
+  // computed, but no cell names it). State, a representative row and column (local pair
+  // indices) and the member count per slot; per cell its class's slot.
+  std::size_t slot_capacity_ = 0;
+  std::vector<std::size_t> slots_, live_, slot_limit_;
   std::vector<float> v_mv_;
   std::vector<std::int32_t> refractory_;
-  std::vector<std::uint32_t> rep_ab_, rep_cd_, count_, live_pos_;
-  std::vector<std::int32_t> head_;
-  std::vector<std::uint32_t> free_;
-  std::size_t free_size_ = 0;
-  std::vector<std::uint32_t> live_;  // per joint, cells_per_joint_ slots
-  std::vector<std::size_t> live_count_, canonical_limit_;
+  std::vector<std::uint32_t> rep_ab_, rep_cd_, count_;
   std::vector<std::uint32_t> cls_;
-  std::vector<std::int32_t> next_, prev_;
+  // Re-keying: per old class, the new class its cells of one (row, column group) went to.
+  struct Moved {
+    std::uint64_t groups = 0;
+    std::uint32_t cls = 0, stamp = 0;
+  };
+  std::vector<Moved> moved_;
+  std::uint32_t pass_ = 0;
+  std::vector<std::uint32_t> new_slot_;  // compaction: old slot -> new slot
 
   std::vector<KeySlot> table_;  // open addressing, cleared by stamp
   std::uint32_t stamp_ = 0;
@@ -117,7 +132,10 @@ class GranuleClasses {
   bool keys_in_large_ = false;         // this pass moved to table_
   std::size_t keys_mask_ = 0, keys_used_ = 0;
 
-  std::vector<std::uint32_t> fired_classes_, fired_;
+  // Firing: the slots at threshold (local), and flags by slot, row group and column group.
+  std::vector<std::uint32_t> fired_slots_;
+  std::vector<std::uint8_t> slot_fired_, row_group_fired_, col_group_fired_;
+  std::vector<std::uint32_t> fired_;
   std::size_t fired_count_ = 0;
   std::uint64_t rekeyed_ = 0;
 };

@@ -1,0 +1,50 @@
+// The fast engine's innermost loops, chosen once at configure for the CPU it runs on: a
+// portable C++ version (any x86-64, aarch64; GCC vectorises it, and on x86-64 builds
+// AVX-512, AVX2 and baseline clones of it) and, on x86-64 CPUs with AVX-512, one written with
+// its intrinsics (gathers, masks and a table-driven exp that GCC does not emit from C++
+// under its generic tuning). tests/cerebellar/test_vector_kernels.cpp holds them to each
+// other: the granule classes bit for bit, PC and DCN within rounding and with the same spikes.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "purkinje/cerebellar/lif_neuron.hpp"
+
+namespace purkinje::cerebellar {
+
+// One substep of a joint's granule classes (granule_classes.hpp), in the reference's float
+// expressions: the pair tables of the joint and the cell constants.
+struct GranuleStep {
+  const float *g_ab = nullptr, *f_ab = nullptr, *g_cd = nullptr, *f_cd = nullptr;
+  float gl = 0, gl_el = 0, e_exc = 0, el = 0, vthr = 0;
+};
+
+struct VectorKernels {
+  const char* name = "portable";
+  // Advances classes [0, n) (potential v, refractory substeps r, pair indices ab and cd
+  // into the tables); writes the indices of those at or above threshold to `fired`
+  // (ascending) and returns their number. Their reset is the caller's.
+  std::size_t (*advance_granule_classes)(const GranuleStep& step, std::size_t n, float* v, std::int32_t* r,
+                                         const std::uint32_t* ab, const std::uint32_t* cd,
+                                         std::uint32_t* fired) noexcept = nullptr;
+  // LifStepper::advance for n Purkinje cells (AMPA only; refractory substeps held as whole
+  // doubles); writes the indices of the cells that fired to `fired` (ascending) and returns
+  // their number. `scratch`: n doubles.
+  std::size_t (*advance_purkinje_cells)(const LifStepper& cell, std::size_t n, double* v, double* ampa,
+                                        double* refractory, std::uint32_t* fired, double* scratch) noexcept = nullptr;
+  // The same for n DCN cells (AMPA with a trace shared by all, NMDA with its block, GABA);
+  // adds each cell's spike to `counts` and returns how many fired.
+  std::uint32_t (*advance_dcn_cells)(const LifStepper& cell, double shared_ampa_mean_ns, std::size_t n, double* v,
+                                     double* ampa, double* nmda, double* gaba, double* refractory,
+                                     std::uint8_t* counts, double* scratch) noexcept = nullptr;
+  // The exp those two use, on n values: within 2 ulp of std::exp over [-700, 700].
+  void (*exp)(std::size_t n, const double* x, double* y) noexcept = nullptr;
+};
+
+// The portable kernels.
+const VectorKernels& portable_kernels() noexcept;
+// The widest this CPU runs (the portable ones where nothing wider is built).
+const VectorKernels& best_kernels() noexcept;
+
+}  // namespace purkinje::cerebellar

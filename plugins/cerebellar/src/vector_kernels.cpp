@@ -1,0 +1,164 @@
+#include "purkinje/cerebellar/vector_kernels.hpp"
+
+#include <bit>
+
+#include "purkinje/cerebellar/branchless_exp.hpp"
+
+namespace purkinje::cerebellar {
+
+#if defined(PURKINJE_AVX512_KERNELS)
+const VectorKernels& avx512_kernels() noexcept;  // vector_kernels_avx512.cpp
+#endif
+
+namespace {
+
+// The PC and DCN loops are compiled on x86-64 for AVX-512, AVX2 and the baseline; the loader
+// picks the widest this CPU has.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_THREAD__)  // TSan cannot run ifunc resolvers
+#define PURKINJE_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define PURKINJE_SIMD_CLONES
+#endif
+
+// The reference's cell update (CerebellarNetwork::integrate_granule), once per class.
+std::size_t advance_granule_classes(const GranuleStep& p, std::size_t n, float* v, std::int32_t* r,
+                                    const std::uint32_t* ab, const std::uint32_t* cd, std::uint32_t* fired) noexcept {
+  const float gl = p.gl, gl_el = p.gl_el, e_exc = p.e_exc, el = p.el, vthr = p.vthr;
+  std::size_t n_fired = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float g_ab = p.g_ab[ab[i]], f_ab = p.f_ab[ab[i]];
+    const float g = g_ab + p.g_cd[cd[i]];
+    const float v_inf = (gl_el + g * e_exc) / (gl + g);
+    const float v_new = v_inf + (v[i] - v_inf) * (f_ab * p.f_cd[cd[i]]);
+    const std::int32_t held = r[i] > 0;
+    v[i] = held ? el : v_new;
+    r[i] -= held;
+    if (v[i] >= vthr) fired[n_fired++] = static_cast<std::uint32_t>(i);
+  }
+  return n_fired;
+}
+
+// A decaying conductance reaches subnormal numbers, whose arithmetic is ~100x slower, in
+// under a second without input; below 1e-200 nS it is zero for any potential we resolve.
+inline double flush_tiny(double g_ns) noexcept { return g_ns < 1e-200 ? 0.0 : g_ns; }
+
+// LifStepper::advance for n cells, branch-free so GCC vectorises it (restrict parameters:
+// GCC gives up on run-time alias checks between six arrays). Refractory substeps and the
+// spike flags are doubles holding whole numbers, so every lane has one width.
+// One reciprocal per cell: with NMDA block 1/B and v_inf = num/g_total, r = 1/(B D) where
+// D = B g_total gives both (1/B = D r, 1/g_total = B^2 r); the potentials move by rounding only.
+template <bool nmda_gaba>
+[[gnu::always_inline]] inline void advance_cells(const LifStepper& cell, double shared_ampa_mean_ns, std::size_t n,
+                                                double* __restrict v, double* __restrict ampa, double* __restrict nmda,
+                                                double* __restrict gaba, double* __restrict refractory,
+                                                double* __restrict fired) noexcept {
+  const LifParams& p = cell.p;
+  const double am = cell.ampa.mean, ad = cell.ampa.decay, nm = cell.nmda.mean, nd = cell.nmda.decay;
+  const double gm = cell.gaba.mean, gd = cell.gaba.decay;
+  const double gl = p.gl_ns, gl_el = p.gl_ns * p.el_mv, el = p.el_mv, e_exc = p.e_exc_mv, e_inh = p.e_inh_mv;
+  const double vthr = p.vthr_mv, minus_dt_over_c = -cell.dt_ms / p.c_pf;
+  const auto held_substeps = static_cast<double>(cell.refractory_substeps);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ga = ampa[i] * am + shared_ampa_mean_ns;
+    double g_total, v_inf;
+    if constexpr (nmda_gaba) {
+      const double block_inv = 1.0 + branchless_exp(-0.062 * v[i]) * (1.2 / 3.57);  // 1 / nmda_block()
+      const double n_open = nmda[i] > 0.0 ? nmda[i] * nm : 0.0;
+      const double gg = gaba[i] * gm;
+      const double g_rest = gl + ga + gg;
+      const double d = g_rest * block_inv + n_open;  // g_total * block_inv
+      const double r = 1.0 / (block_inv * d);
+      const double gn = n_open * d * r;
+      g_total = g_rest + gn;
+      v_inf = (gl_el + (ga + gn) * e_exc + gg * e_inh) * (block_inv * block_inv * r);
+      nmda[i] = flush_tiny(nmda[i] * nd);
+      gaba[i] = flush_tiny(gaba[i] * gd);
+    } else {
+      g_total = gl + ga;
+      v_inf = (gl_el + ga * e_exc) / g_total;
+    }
+    ampa[i] = flush_tiny(ampa[i] * ad);
+    const double v_new = v_inf + (v[i] - v_inf) * branchless_exp(minus_dt_over_c * g_total);
+    const double held = refractory[i] > 0.0 ? 1.0 : 0.0;
+    const double above = v_new >= vthr ? 1.0 : 0.0;
+    const double fire = above - above * held;
+    v[i] = held + fire > 0.0 ? el : v_new;
+    refractory[i] = refractory[i] - held + fire * held_substeps;
+    fired[i] = fire;
+  }
+}
+
+PURKINJE_SIMD_CLONES void advance_purkinje_flags(const LifStepper& cell, std::size_t n, double* __restrict v,
+                                                 double* __restrict ampa, double* __restrict refractory,
+                                                 double* __restrict fired) noexcept {
+  advance_cells<false>(cell, 0.0, n, v, ampa, nullptr, nullptr, refractory, fired);
+}
+
+PURKINJE_SIMD_CLONES void advance_dcn_flags(const LifStepper& cell, double shared_ampa_mean_ns, std::size_t n,
+                                            double* __restrict v, double* __restrict ampa, double* __restrict nmda,
+                                            double* __restrict gaba, double* __restrict refractory,
+                                            double* __restrict fired) noexcept {
+  advance_cells<true>(cell, shared_ampa_mean_ns, n, v, ampa, nmda, gaba, refractory, fired);
+}
+
+// Adds the flags (0.0 or 1.0) to per-cell counts and returns their sum: branch-free, for a
+// layer whose spikes are only counted (the DCN fires in ~6 % of its cell substeps).
+PURKINJE_SIMD_CLONES std::uint32_t count_fired(std::size_t n, const double* __restrict fired,
+                                               std::uint8_t* __restrict counts) noexcept {
+  std::uint32_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto f = static_cast<std::int32_t>(fired[i]);
+    counts[i] = static_cast<std::uint8_t>(counts[i] + f);
+    total += static_cast<std::uint32_t>(f);
+  }
+  return total;
+}
+
+// The indices of the set flags (0.0 or 1.0), ascending; a few percent of the cells fire per
+// substep, so 8 silent flags at a time are skipped with one OR of their bits.
+std::size_t fired_indices(const double* fired, std::size_t n, std::uint32_t* out) noexcept {
+  std::size_t i = 0, n_out = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t any = 0;
+    for (std::size_t k = 0; k < 8; ++k) any |= std::bit_cast<std::uint64_t>(fired[i + k]);
+    if (any == 0) continue;  // +0.0 only: a flag is never -0.0
+    for (std::size_t k = i; k < i + 8; ++k)
+      if (fired[k] != 0.0) out[n_out++] = static_cast<std::uint32_t>(k);
+  }
+  for (; i < n; ++i)
+    if (fired[i] != 0.0) out[n_out++] = static_cast<std::uint32_t>(i);
+  return n_out;
+}
+
+std::size_t advance_purkinje_cells(const LifStepper& cell, std::size_t n, double* v, double* ampa, double* refractory,
+                                   std::uint32_t* fired, double* scratch) noexcept {
+  advance_purkinje_flags(cell, n, v, ampa, refractory, scratch);
+  return fired_indices(scratch, n, fired);
+}
+
+std::uint32_t advance_dcn_cells(const LifStepper& cell, double shared_ampa_mean_ns, std::size_t n, double* v,
+                                double* ampa, double* nmda, double* gaba, double* refractory, std::uint8_t* counts,
+                                double* scratch) noexcept {
+  advance_dcn_flags(cell, shared_ampa_mean_ns, n, v, ampa, nmda, gaba, refractory, scratch);
+  return count_fired(n, scratch, counts);
+}
+
+void exp_values(std::size_t n, const double* x, double* y) noexcept {
+  for (std::size_t i = 0; i < n; ++i) y[i] = branchless_exp(x[i]);
+}
+
+const VectorKernels kPortable{"portable", advance_granule_classes, advance_purkinje_cells, advance_dcn_cells,
+                              exp_values};
+
+}  // namespace
+
+const VectorKernels& portable_kernels() noexcept { return kPortable; }
+
+const VectorKernels& best_kernels() noexcept {
+#if defined(PURKINJE_AVX512_KERNELS)
+  if (__builtin_cpu_supports("avx512f")) return avx512_kernels();
+#endif
+  return kPortable;
+}
+
+}  // namespace purkinje::cerebellar

@@ -1,0 +1,150 @@
+// Each set of vector kernels (vector_kernels.hpp) against the portable one on the same
+// input: the granule classes bit for bit, the PC and DCN cells with the same spikes,
+// refractory counts and conductances and potentials within rounding, and their exp
+// against std::exp. On a CPU without AVX-512 (or aarch64) the widest set is the portable one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "purkinje/cerebellar/network_params.hpp"
+#include "purkinje/cerebellar/vector_kernels.hpp"
+#include "purkinje/cerebellar/xoshiro.hpp"
+
+namespace {
+
+using namespace purkinje::cerebellar;
+
+double between(Xoshiro256& rng, double lo, double hi) { return lo + (hi - lo) * rng.uniform(); }
+
+TEST(VectorKernels, ExpOfEachSetIsWithinTwoUlpOfStdExpOverTheRangeTheNetworkUses) {
+  // PC/DCN membrane factors: -dt G / C in [-50, 0]; the NMDA block: -0.062 V in [-7, 7].
+  std::vector<double> x, y;
+  for (double v = -60.0; v <= 10.0; v += 1.0 / 4096.0 + 1e-9) x.push_back(v);
+  x.push_back(0.0);
+  y.resize(x.size());
+  for (const VectorKernels* k : {&portable_kernels(), &best_kernels()}) {
+    k->exp(x.size(), x.data(), y.data());
+    double worst = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double ref = std::exp(x[i]);
+      worst = std::max(worst, std::abs(y[i] - ref) / (std::nextafter(ref, 2 * ref) - ref));
+    }
+    EXPECT_LE(worst, 2.0) << k->name;
+    EXPECT_EQ(y.back(), 1.0) << k->name;
+    std::printf("%s exp: worst %.2f ulp from std::exp on [-60, 10]\n", k->name, worst);
+  }
+}
+
+TEST(VectorKernels, GranuleClassesOfEachSetAreThePortableOnesBitForBit) {
+  // A joint's pair tables (100 pairs) and 1,003 classes (a tail past 16) in the states the
+  // network holds: conductances of 0-4 active fibres of 0.18 nS, potentials around the
+  // -65..-40 mV span, refractory counts 0-2.
+  Xoshiro256 rng(7);
+  const std::size_t pairs = 100, n = 1003;
+  std::vector<float> g_ab(pairs), f_ab(pairs), g_cd(pairs), f_cd(pairs);
+  for (std::size_t k = 0; k < pairs; ++k) {
+    g_ab[k] = static_cast<float>(between(rng, 0.0, 0.36));
+    g_cd[k] = static_cast<float>(between(rng, 0.0, 0.36));
+    f_ab[k] = static_cast<float>(between(rng, 0.7, 0.9));
+    f_cd[k] = static_cast<float>(between(rng, 0.9, 1.0));
+  }
+  const LifParams p = NetworkParams{}.granule;
+  GranuleStep step{g_ab.data(), f_ab.data(), g_cd.data(), f_cd.data(), static_cast<float>(p.gl_ns),
+                   static_cast<float>(p.gl_ns * p.el_mv), static_cast<float>(p.e_exc_mv), static_cast<float>(p.el_mv),
+                   static_cast<float>(p.vthr_mv)};
+  std::vector<float> v(n);
+  std::vector<std::int32_t> r(n);
+  std::vector<std::uint32_t> ab(n), cd(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    v[i] = static_cast<float>(between(rng, -66.0, -38.0));
+    r[i] = static_cast<std::int32_t>(rng.next() % 3);
+    ab[i] = static_cast<std::uint32_t>(rng.next() % pairs);
+    cd[i] = static_cast<std::uint32_t>(rng.next() % pairs);
+  }
+  std::vector<float> v_ref = v;
+  std::vector<std::int32_t> r_ref = r;
+  std::vector<std::uint32_t> fired_ref(n), fired(n);
+  const std::size_t n_ref =
+      portable_kernels().advance_granule_classes(step, n, v_ref.data(), r_ref.data(), ab.data(), cd.data(),
+                                                 fired_ref.data());
+  const std::size_t n_fired =
+      best_kernels().advance_granule_classes(step, n, v.data(), r.data(), ab.data(), cd.data(), fired.data());
+  ASSERT_EQ(n_fired, n_ref);
+  EXPECT_GT(n_ref, 10u);  // both sides of threshold were met
+  EXPECT_LT(n_ref, n / 2);
+  for (std::size_t k = 0; k < n_ref; ++k) ASSERT_EQ(fired[k], fired_ref[k]);
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(v[i], v_ref[i]) << "class " << i;
+    ASSERT_EQ(r[i], r_ref[i]) << "class " << i;
+  }
+}
+
+struct CellArrays {
+  std::vector<double> v, ampa, nmda, gaba, refractory;
+  explicit CellArrays(std::size_t n) : v(n), ampa(n), nmda(n), gaba(n), refractory(n) {}
+};
+
+// Cells in the states the network drives them through: potentials from below rest to past
+// threshold, conductances from zero to the bursts of PF and CF input, some refractory.
+CellArrays random_cells(std::size_t n, std::uint64_t seed) {
+  Xoshiro256 rng(seed);
+  CellArrays c(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    c.v[i] = between(rng, -75.0, -45.0);
+    c.ampa[i] = rng.uniform() < 0.2 ? 0.0 : between(rng, 0.0, 40.0);
+    c.nmda[i] = rng.uniform() < 0.5 ? 0.0 : between(rng, 0.0, 2.0);
+    c.gaba[i] = between(rng, 0.0, 3.0);
+    c.refractory[i] = static_cast<double>(rng.next() % 4 == 0 ? 1 + rng.next() % 2 : 0);
+  }
+  return c;
+}
+
+void expect_within_rounding(const std::vector<double>& a, const std::vector<double>& b, const char* what) {
+  for (std::size_t i = 0; i < a.size(); ++i)
+    ASSERT_NEAR(a[i], b[i], 1e-12 * (1.0 + std::abs(b[i]))) << what << " of cell " << i;
+}
+
+TEST(VectorKernels, PurkinjeAndDcnCellsOfEachSetSpikeAsThePortableOnes) {
+  const NetworkParams params;
+  const LifStepper purkinje(params.purkinje, params.substep_ms), dcn(params.dcn, params.substep_ms);
+  const std::size_t n = 1003;
+  std::vector<double> scratch(n);
+  {
+    CellArrays ref = random_cells(n, 11), got = ref;
+    std::vector<std::uint32_t> fired_ref(n), fired(n);
+    const std::size_t n_ref = portable_kernels().advance_purkinje_cells(purkinje, n, ref.v.data(), ref.ampa.data(),
+                                                                        ref.refractory.data(), fired_ref.data(),
+                                                                        scratch.data());
+    const std::size_t n_got = best_kernels().advance_purkinje_cells(purkinje, n, got.v.data(), got.ampa.data(),
+                                                                    got.refractory.data(), fired.data(), scratch.data());
+    ASSERT_EQ(n_got, n_ref);
+    EXPECT_GT(n_ref, 10u);
+    for (std::size_t k = 0; k < n_ref; ++k) ASSERT_EQ(fired[k], fired_ref[k]);
+    EXPECT_EQ(got.ampa, ref.ampa);
+    EXPECT_EQ(got.refractory, ref.refractory);
+    expect_within_rounding(got.v, ref.v, "PC potential");
+  }
+  {
+    CellArrays ref = random_cells(n, 12), got = ref;
+    std::vector<std::uint8_t> counts_ref(n, 0), counts(n, 0);
+    const double shared_ampa_ns = 1.5;
+    const std::uint32_t n_ref = portable_kernels().advance_dcn_cells(
+        dcn, shared_ampa_ns, n, ref.v.data(), ref.ampa.data(), ref.nmda.data(), ref.gaba.data(),
+        ref.refractory.data(), counts_ref.data(), scratch.data());
+    const std::uint32_t n_got = best_kernels().advance_dcn_cells(dcn, shared_ampa_ns, n, got.v.data(),
+                                                                 got.ampa.data(), got.nmda.data(), got.gaba.data(),
+                                                                 got.refractory.data(), counts.data(), scratch.data());
+    ASSERT_EQ(n_got, n_ref);
+    EXPECT_GT(n_ref, 10u);
+    EXPECT_EQ(counts, counts_ref);
+    EXPECT_EQ(got.ampa, ref.ampa);
+    EXPECT_EQ(got.nmda, ref.nmda);
+    EXPECT_EQ(got.gaba, ref.gaba);
+    EXPECT_EQ(got.refractory, ref.refractory);
+    expect_within_rounding(got.v, ref.v, "DCN potential");
+  }
+}
+
+}  // namespace
