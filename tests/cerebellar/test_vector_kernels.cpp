@@ -18,10 +18,12 @@ using namespace purkinje::cerebellar;
 
 double between(Xoshiro256& rng, double lo, double hi) { return lo + (hi - lo) * rng.uniform(); }
 
-TEST(VectorKernels, ExpOfEachSetIsWithinTwoUlpOfStdExpOverTheRangeTheNetworkUses) {
-  // PC/DCN membrane factors: -dt G / C in [-50, 0]; the NMDA block: -0.062 V in [-7, 7].
+TEST(VectorKernels, ExpOfEachSetIsWithinTwoUlpOfStdExp) {
+  // Finely where the network uses it (PC/DCN membrane factors: -dt G / C in [-50, 0]; the
+  // NMDA block: -0.062 V in [-7, 7]), coarsely over the whole clamped range.
   std::vector<double> x, y;
   for (double v = -60.0; v <= 10.0; v += 1.0 / 4096.0 + 1e-9) x.push_back(v);
+  for (double v = -700.0; v <= 700.0; v += 0.0137) x.push_back(v);
   x.push_back(0.0);
   y.resize(x.size());
   for (const VectorKernels* k : {&portable_kernels(), &best_kernels()}) {
@@ -33,16 +35,17 @@ TEST(VectorKernels, ExpOfEachSetIsWithinTwoUlpOfStdExpOverTheRangeTheNetworkUses
     }
     EXPECT_LE(worst, 2.0) << k->name;
     EXPECT_EQ(y.back(), 1.0) << k->name;
-    std::printf("%s exp: worst %.2f ulp from std::exp on [-60, 10]\n", k->name, worst);
+    std::printf("%s exp: worst %.2f ulp from std::exp on [-700, 700]\n", k->name, worst);
   }
 }
 
-TEST(VectorKernels, GranuleClassesOfEachSetAreThePortableOnesBitForBit) {
-  // A joint's pair tables (100 pairs) and 1,003 classes (a tail past 16) in the states the
-  // network holds: conductances of 0-4 active fibres of 0.18 nS, potentials around the
-  // -65..-40 mV span, refractory counts 0-2.
-  Xoshiro256 rng(7);
-  const std::size_t pairs = 100, n = 1003;
+// A joint's pair tables and 1,003 classes (a tail past 16) in the states the network holds:
+// conductances of 0-4 active fibres of 0.18 nS, potentials around the -65..-40 mV span,
+// refractory counts 0-2. 100 pairs (the paper's 10 fields: tables in registers) and 400
+// (20 fields: tables in memory).
+void expect_same_granule_classes(std::size_t pairs) {
+  Xoshiro256 rng(7 + pairs);
+  const std::size_t n = 1003;
   std::vector<float> g_ab(pairs), f_ab(pairs), g_cd(pairs), f_cd(pairs);
   for (std::size_t k = 0; k < pairs; ++k) {
     g_ab[k] = static_cast<float>(between(rng, 0.0, 0.36));
@@ -51,9 +54,17 @@ TEST(VectorKernels, GranuleClassesOfEachSetAreThePortableOnesBitForBit) {
     f_cd[k] = static_cast<float>(between(rng, 0.9, 1.0));
   }
   const LifParams p = NetworkParams{}.granule;
-  GranuleStep step{g_ab.data(), f_ab.data(), g_cd.data(), f_cd.data(), static_cast<float>(p.gl_ns),
-                   static_cast<float>(p.gl_ns * p.el_mv), static_cast<float>(p.e_exc_mv), static_cast<float>(p.el_mv),
-                   static_cast<float>(p.vthr_mv)};
+  GranuleStep step;
+  step.g_ab = g_ab.data();
+  step.f_ab = f_ab.data();
+  step.g_cd = g_cd.data();
+  step.f_cd = f_cd.data();
+  step.pairs = pairs;
+  step.gl = static_cast<float>(p.gl_ns);
+  step.gl_el = static_cast<float>(p.gl_ns * p.el_mv);
+  step.e_exc = static_cast<float>(p.e_exc_mv);
+  step.el = static_cast<float>(p.el_mv);
+  step.vthr = static_cast<float>(p.vthr_mv);
   std::vector<float> v(n);
   std::vector<std::int32_t> r(n);
   std::vector<std::uint32_t> ab(n), cd(n);
@@ -78,6 +89,53 @@ TEST(VectorKernels, GranuleClassesOfEachSetAreThePortableOnesBitForBit) {
   for (std::size_t i = 0; i < n; ++i) {
     ASSERT_EQ(v[i], v_ref[i]) << "class " << i;
     ASSERT_EQ(r[i], r_ref[i]) << "class " << i;
+  }
+}
+
+TEST(VectorKernels, GranuleClassesOfEachSetAreThePortableOnesBitForBit) {
+  expect_same_granule_classes(100);
+  expect_same_granule_classes(400);
+}
+
+// The group check: rows equal to their group's first row, then one value of one row off by
+// one ulp, for tables in registers (100 rows) and in memory (400).
+TEST(VectorKernels, GroupCheckOfEachSetFindsTheOneRowThatLeft) {
+  for (std::size_t n : {100u, 400u}) {
+    Xoshiro256 rng(n);
+    std::vector<float> g(n), f(n);
+    std::vector<std::uint32_t> first(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      first[k] = static_cast<std::uint32_t>(k < 7 ? k : rng.next() % 7);  // 7 groups led by rows 0-6
+      g[k] = g[first[k]] = static_cast<float>(first[k] == k ? rng.uniform() : g[first[k]]);
+      f[k] = f[first[k]] = static_cast<float>(first[k] == k ? rng.uniform() : f[first[k]]);
+    }
+    for (const VectorKernels* kernels : {&portable_kernels(), &best_kernels()}) {
+      EXPECT_FALSE(kernels->any_row_left_its_group(n, g.data(), f.data(), first.data())) << kernels->name << " " << n;
+      for (std::size_t row : {std::size_t{9}, n - 1}) {
+        for (std::vector<float>* values : {&g, &f}) {
+          const float kept = (*values)[row];
+          (*values)[row] = std::nextafter(kept, 2.0f);
+          EXPECT_TRUE(kernels->any_row_left_its_group(n, g.data(), f.data(), first.data()))
+              << kernels->name << " " << n << " row " << row;
+          (*values)[row] = kept;
+        }
+      }
+    }
+  }
+}
+
+TEST(VectorKernels, RelabelOfEachSetRenamesEveryCell) {
+  for (std::size_t slots : {100u, 300u}) {
+    Xoshiro256 rng(slots);
+    const std::uint32_t first = 5000;
+    std::vector<std::uint32_t> to(slots), cells(10003), expected(cells.size());
+    for (std::size_t c = 0; c < slots; ++c) to[c] = first + static_cast<std::uint32_t>(rng.next() % slots);
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      cells[k] = first + static_cast<std::uint32_t>(rng.next() % slots);
+      expected[k] = to[cells[k] - first];
+    }
+    best_kernels().relabel(cells.size(), cells.data(), to.data(), first, slots);
+    EXPECT_EQ(cells, expected) << slots << " slots";
   }
 }
 

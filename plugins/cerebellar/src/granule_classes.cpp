@@ -7,7 +7,9 @@
 namespace purkinje::cerebellar {
 namespace {
 
-// Class slots a joint may use before its classes of equal state and input are merged.
+// Live classes a joint may hold before its classes of equal state and input are merged.
+constexpr std::size_t kMinLiveLimit = 64;
+// Free slots a joint may hold beyond its live classes before it is compacted.
 constexpr std::size_t kMinSlotLimit = 64;
 // A re-keying or merging pass meets tens of keys, rarely thousands: it starts in a table that
 // stays in L1 (24 kB) and moves to the worst-case one (768 kB at full size) when half full.
@@ -34,20 +36,6 @@ void tabulate_joint(std::size_t M, double leak, const double* __restrict mean, c
       g_cd[k] = static_cast<float>(mean[2 * M + x] + mean[3 * M + y]);
       f_cd[k] = static_cast<float>(factor[2 * M + x] * factor[3 * M + y]);
     }
-}
-
-// True when a row's values differ (bitwise) from those of its group's first row: an old
-// group split. No early exit, so the clones check 8 or 16 rows per instruction.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_THREAD__)  // TSan cannot run ifunc resolvers
-__attribute__((target_clones("avx512f", "avx2", "default")))
-#endif
-bool any_row_left_its_group(std::size_t n, const float* __restrict g, const float* __restrict f,
-                            const std::uint32_t* __restrict first_row) noexcept {
-  std::uint32_t diff = 0;
-  for (std::size_t k = 0; k < n; ++k)
-    diff |= (std::bit_cast<std::uint32_t>(g[k]) ^ std::bit_cast<std::uint32_t>(g[first_row[k]])) |
-            (std::bit_cast<std::uint32_t>(f[k]) ^ std::bit_cast<std::uint32_t>(f[first_row[k]]));
-  return diff != 0;
 }
 
 std::size_t slot_hash(std::uint64_t a, std::uint64_t b) noexcept {
@@ -86,17 +74,19 @@ GranuleClasses::GranuleClasses(const NetworkShape& shape, const LifStepper& gran
   cand_len_.assign(mm_, 0);
   stay_.assign(mm_, 0);
 
-  // Before a re-keying pass a joint uses at most cells + kMinSlotLimit slots (the limit
-  // compacts it); the pass adds at most one class per cell it moves.
-  slot_capacity_ = 2 * cells_per_joint_ + kMinSlotLimit;
+  // Before a re-keying pass a joint uses at most 2 live + kMinSlotLimit slots (past that it
+  // is compacted), live <= cells; the pass adds at most one class per cell it moves.
+  slot_capacity_ = 3 * cells_per_joint_ + kMinSlotLimit;
   const std::size_t capacity = shape.joints * slot_capacity_;
   v_mv_.assign(capacity, 0.0f);
   refractory_.assign(capacity, 0);
-  for (auto* v : {&rep_ab_, &rep_cd_, &count_, &new_slot_}) v->assign(capacity, 0);
+  for (auto* v : {&rep_ab_, &rep_cd_, &count_, &new_slot_, &free_}) v->assign(capacity, 0);
+  is_free_.assign(capacity, 0);
   moved_.assign(capacity, Moved{});
   slots_.assign(shape.joints, 0);
   live_.assign(shape.joints, 0);
-  slot_limit_.assign(shape.joints, kMinSlotLimit);
+  free_count_.assign(shape.joints, 0);
+  live_limit_.assign(shape.joints, kMinLiveLimit);
   cls_.assign(n_gc, 0);
   std::size_t table = 16;
   while (table < 2 * cells_per_joint_) table *= 2;
@@ -116,10 +106,11 @@ void GranuleClasses::reset() noexcept {
   std::fill(trace_ns_.begin(), trace_ns_.end(), 0.0);
   const auto el = static_cast<float>(granule_.p.el_mv);
   for (std::size_t j = 0; j < shape_.joints; ++j) {
-    slots_[j] = live_[j] = 0;
-    slot_limit_[j] = kMinSlotLimit;
+    slots_[j] = free_count_[j] = 0;
+    live_limit_[j] = kMinLiveLimit;
     const std::uint32_t c = new_class(j, el, 0, 0, 0);
     count_[c] = static_cast<std::uint32_t>(cells_per_joint_);
+    live_[j] = 1;
     std::fill_n(cls_.begin() + static_cast<std::ptrdiff_t>(j * cells_per_joint_), cells_per_joint_, c);
     const std::size_t base = j * mm_;
     for (std::size_t k = 0; k < mm_; ++k) prev_row_group_[base + k] = prev_col_group_[base + k] = 0;
@@ -148,10 +139,11 @@ std::span<const std::uint32_t> GranuleClasses::advance() noexcept {
                                        &col_first_[base], &prev_col_first_[base], &col_moves_[base], col_groups_[j],
                                        &col_first_row_[base]);
     if (rows_split || cols_split) rekey_movers(j);
-    if (slots_[j] > slot_limit_[j]) {
-      merge_and_compact(j);
-      slot_limit_[j] = std::min(cells_per_joint_ + kMinSlotLimit, std::max(kMinSlotLimit, live_[j] + live_[j] / 16));
+    if (live_[j] > live_limit_[j]) {
+      merge_equal_classes(j);
+      live_limit_[j] = std::max(kMinLiveLimit, live_[j] + live_[j] / 16);
     }
+    if (slots_[j] > 2 * live_[j] + kMinSlotLimit) compact(j);
     update_classes(j);
     std::copy_n(&row_group_[base], mm_, &prev_row_group_[base]);
     std::copy_n(&col_group_[base], mm_, &prev_col_group_[base]);
@@ -188,7 +180,7 @@ bool GranuleClasses::group_side(std::size_t, const float* g, const float* f, std
   // The common case (99 % of substeps in the bench): no old group split. The old groups are
   // then still valid (two that now share a value stay apart until the next full pass: exact,
   // only less merged). first_row[k] = first_of_group[prev_group[k]], kept since that pass.
-  if (!any_row_left_its_group(mm_, g, f, first_row)) {
+  if (!kernels_.any_row_left_its_group(mm_, g, f, first_row)) {
     std::copy_n(prev_group, mm_, group);
     std::fill_n(moves, mm_, std::uint8_t{0});
     return false;
@@ -273,7 +265,14 @@ void GranuleClasses::rekey_movers(std::size_t j) noexcept {
     if (row_moves[ab]) rep_ab_[c] = prev_row_first_[base + prev_row_group_[base + ab]];
     if (col_moves[cd]) rep_cd_[c] = prev_col_first_[base + prev_col_group_[base + cd]];
   }
+  // The classes there are, by (state, groups): a moved cell joins one of the same key.
   next_table_stamp();
+  for (auto c = static_cast<std::uint32_t>(first_slot); c < first_slot + slots_[j]; ++c) {
+    if (count_[c] == 0) continue;
+    const std::uint64_t state = state_key(c), groups = groups_key(j, rep_ab_[c], rep_cd_[c]);
+    KeySlot& slot = find_slot(state, groups);
+    if (slot.stamp != stamp_) insert_slot(slot, state, groups, c);
+  }
   if (++pass_ == 0) {
     std::fill(moved_.begin(), moved_.end(), Moved{});
     pass_ = 1;
@@ -292,6 +291,14 @@ void GranuleClasses::rekey_movers(std::size_t j) noexcept {
         rekey(j, static_cast<std::uint32_t>(first + ab * mm_ + cd), static_cast<std::uint32_t>(ab),
               static_cast<std::uint32_t>(cd));
   }
+  // Emptied slots are reused from the next pass on (this one's look-ups still name them).
+  for (auto c = static_cast<std::uint32_t>(first_slot); c < first_slot + slots_[j]; ++c)
+    if (count_[c] == 0 && !is_free_[c]) release(j, c);
+}
+
+void GranuleClasses::release(std::size_t j, std::uint32_t c) noexcept {
+  is_free_[c] = 1;
+  free_[j * slot_capacity_ + free_count_[j]++] = c;
 }
 
 // The cells of one old class and one new (row, column group) go to one new class: after
@@ -311,7 +318,7 @@ void GranuleClasses::rekey(std::size_t j, std::uint32_t cell, std::uint32_t ab, 
     moved = {groups, n, pass_};
   }
   cls_[cell] = moved.cls;
-  ++count_[moved.cls];
+  if (count_[moved.cls]++ == 0) ++live_[j];
   if (--count_[c] == 0) --live_[j];
   ++rekeyed_;
 }
@@ -354,23 +361,49 @@ std::uint64_t GranuleClasses::groups_key(std::size_t j, std::uint32_t ab, std::u
 }
 
 // Every member of a class has the class's row and column groups, so two classes of joint j
-// with the same state and groups compute the same from now on: they become one, the empty
-// slots go, and the rest close up in their order (one pass over the joint's cells).
-void GranuleClasses::merge_and_compact(std::size_t j) noexcept {
+// with the same state and groups compute the same from now on: one takes the other's
+// members (one pass over the joint's cells) and its slot is reused.
+void GranuleClasses::merge_equal_classes(std::size_t j) noexcept {
   next_table_stamp();
+  const auto first_slot = static_cast<std::uint32_t>(j * slot_capacity_);
+  std::size_t merged = 0;
+  for (std::uint32_t c = first_slot; c < first_slot + slots_[j]; ++c) {
+    new_slot_[c] = c;
+    if (count_[c] == 0) continue;
+    const std::uint64_t state = state_key(c), groups = groups_key(j, rep_ab_[c], rep_cd_[c]);
+    KeySlot& slot = find_slot(state, groups);
+    if (slot.stamp != stamp_) {
+      insert_slot(slot, state, groups, c);
+      continue;
+    }
+    new_slot_[c] = slot.cls;
+    count_[slot.cls] += count_[c];
+    count_[c] = 0;
+    --live_[j];
+    release(j, c);
+    if (merged < kFewMerged) merged_[merged] = c;
+    ++merged;
+  }
+  if (merged > kFewMerged) {
+    relabel(j);
+    return;
+  }
+  // A few: one branch-free (vectorised) pass over the joint's cells each.
+  std::uint32_t* const cells = &cls_[j * cells_per_joint_];
+  for (std::size_t k = 0; k < merged; ++k) {
+    const std::uint32_t gone = merged_[k], into = new_slot_[gone];
+    for (std::size_t i = 0; i < cells_per_joint_; ++i) cells[i] = cells[i] == gone ? into : cells[i];
+  }
+}
+
+// The live classes close up in their order, and the free slots go.
+void GranuleClasses::compact(std::size_t j) noexcept {
   const auto first_slot = static_cast<std::uint32_t>(j * slot_capacity_);
   std::uint32_t kept = first_slot;
   for (std::uint32_t c = first_slot; c < first_slot + slots_[j]; ++c) {
     if (count_[c] == 0) continue;
-    const std::uint64_t state = state_key(c), groups = groups_key(j, rep_ab_[c], rep_cd_[c]);
-    KeySlot& slot = find_slot(state, groups);
-    if (slot.stamp == stamp_) {
-      new_slot_[c] = slot.cls;
-      count_[slot.cls] += count_[c];
-      continue;
-    }
-    insert_slot(slot, state, groups, kept);
     new_slot_[c] = kept;  // kept <= c: its old content was read before
+    is_free_[kept] = 0;
     v_mv_[kept] = v_mv_[c];
     refractory_[kept] = refractory_[c];
     rep_ab_[kept] = rep_ab_[c];
@@ -378,20 +411,26 @@ void GranuleClasses::merge_and_compact(std::size_t j) noexcept {
     count_[kept] = count_[c];
     ++kept;
   }
-  slots_[j] = live_[j] = kept - first_slot;
-  std::uint32_t* const cells = &cls_[j * cells_per_joint_];
-  for (std::size_t k = 0; k < cells_per_joint_; ++k) cells[k] = new_slot_[cells[k]];
+  slots_[j] = kept - first_slot;
+  free_count_[j] = 0;
+  relabel(j);
+}
+
+void GranuleClasses::relabel(std::size_t j) noexcept {
+  const auto first_slot = static_cast<std::uint32_t>(j * slot_capacity_);
+  kernels_.relabel(cells_per_joint_, &cls_[j * cells_per_joint_], &new_slot_[first_slot], first_slot, slots_[j]);
 }
 
 std::uint32_t GranuleClasses::new_class(std::size_t j, float v, std::int32_t r, std::uint32_t ab,
                                         std::uint32_t cd) noexcept {
-  const auto c = static_cast<std::uint32_t>(j * slot_capacity_ + slots_[j]++);
+  const auto c = free_count_[j] != 0 ? free_[j * slot_capacity_ + --free_count_[j]]
+                                     : static_cast<std::uint32_t>(j * slot_capacity_ + slots_[j]++);
   v_mv_[c] = v;
   refractory_[c] = r;
   rep_ab_[c] = ab;
   rep_cd_[c] = cd;
-  count_[c] = 0;
-  ++live_[j];
+  count_[c] = 0;  // live once a cell joins it
+  is_free_[c] = 0;
   return c;
 }
 
@@ -403,6 +442,7 @@ void GranuleClasses::update_classes(std::size_t j) noexcept {
   step.f_ab = &f_ab_[base];
   step.g_cd = &g_cd_[base];
   step.f_cd = &f_cd_[base];
+  step.pairs = mm_;
   step.gl = static_cast<float>(p.gl_ns);
   step.gl_el = static_cast<float>(p.gl_ns * p.el_mv);
   step.e_exc = static_cast<float>(p.e_exc_mv);

@@ -35,15 +35,16 @@ void depress_repeated(float* row, const std::uint32_t* pcs, const std::uint32_t*
 }
 
 constexpr std::size_t kLanes = 16;  // the widest vector (AVX-512) in floats
-// Synapses gathered at once (32 kB): their loads are independent, so their cache misses
-// overlap, which they do not when each row is gathered just before its arithmetic.
-constexpr std::size_t kGatheredSynapses = 8192;
+// Synapses gathered at once (16 rows of a typical spike's ~23 PCs): their loads are
+// independent, so their cache misses overlap, and the lines they bring stay in L1 until
+// the updated synapses are stored back.
+constexpr std::size_t kGatheredSynapses = 512;
 
 }  // namespace
 
 LtdHistory::LtdHistory(std::size_t capacity, std::vector<double> kernel, std::size_t min_lag, std::size_t gcs,
                        std::size_t pcs, float w_min)
-    : ring_(capacity, Arrival{0, 0, 0, -1}), last_(gcs, -1), seen_(gcs, 0), min_lag_(min_lag),
+    : ring_(capacity, Arrival{0, 0, 0, -1, kNever}), last_(gcs, -1), min_lag_(min_lag),
       max_lag_(kernel.size() - 1), pcs_(pcs), w_min_(w_min), spike_pcs_(pcs, 0), repeats_(pcs, 0),
       cells_(capacity), dws_(capacity, 0.0f),
       synapses_(std::max(kGatheredSynapses, (pcs + kLanes - 1) / kLanes * kLanes), 0.0f) {
@@ -58,7 +59,10 @@ void LtdHistory::record(std::uint32_t gc, std::int64_t s) noexcept {
   // The reference's count: an arrival overwritten while still inside the kernel's window.
   if (recorded_ - valid_from_ >= capacity && static_cast<std::size_t>(s - slot.substep) <= max_lag_) ++overflows_;
   const std::int64_t previous = last_[gc];
-  slot = {gc, static_cast<std::uint32_t>(previous >= 0 ? previous % capacity : 0), s, previous};
+  const auto previous_slot = static_cast<std::uint32_t>(previous >= 0 ? previous % capacity : 0);
+  // Still in the ring (not the slot this arrival takes): it learns when its cell came next.
+  if (previous > recorded_ - capacity && previous >= valid_from_) ring_[previous_slot].next_substep = s;
+  slot = {gc, previous_slot, s, previous, kNever};
   last_[gc] = recorded_++;
 }
 
@@ -126,10 +130,6 @@ void LtdHistory::depress(std::int64_t s, std::span<const std::uint32_t> pcs, flo
 // The cells with arrivals in the window at substep s, each with the kernel values of its
 // arrivals, newest first (the reference's order per synapse).
 std::size_t LtdHistory::collect_arrivals(std::int64_t s) noexcept {
-  if (++stamp_ == 0) {
-    std::fill(seen_.begin(), seen_.end(), 0u);
-    stamp_ = 1;
-  }
   const auto capacity = static_cast<std::int64_t>(ring_.size());
   const std::int64_t oldest = std::max(valid_from_, recorded_ - capacity);
   const Arrival* const ring = ring_.data();
@@ -142,9 +142,9 @@ std::size_t LtdHistory::collect_arrivals(std::int64_t s) noexcept {
     const Arrival& newest = ring[slot];
     const auto lag = static_cast<std::size_t>(s - newest.substep);
     if (lag > max_lag) break;
-    if (lag < min_lag || seen_[newest.gc] == stamp_) continue;
-    // The cell's newest arrival in the window: its older ones follow by their links.
-    seen_[newest.gc] = stamp_;
+    // The cell's newest arrival in the window (its next one, if any, is too recent): its
+    // older ones follow by their links.
+    if (lag < min_lag || newest.next_substep <= s - static_cast<std::int64_t>(min_lag)) continue;
     Cell& cell = cells_[n_cells++];
     cell = {newest.gc, static_cast<std::uint32_t>(n_dws), 0};
     for (const Arrival* pf = &newest;;) {

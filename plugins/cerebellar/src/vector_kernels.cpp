@@ -38,6 +38,20 @@ std::size_t advance_granule_classes(const GranuleStep& p, std::size_t n, float* 
   return n_fired;
 }
 
+// No early exit, so the clones check 8 or 16 rows per instruction.
+PURKINJE_SIMD_CLONES bool any_row_left_its_group(std::size_t n, const float* __restrict g, const float* __restrict f,
+                                                 const std::uint32_t* __restrict first_row) noexcept {
+  std::uint32_t diff = 0;
+  for (std::size_t k = 0; k < n; ++k)
+    diff |= (std::bit_cast<std::uint32_t>(g[k]) ^ std::bit_cast<std::uint32_t>(g[first_row[k]])) |
+            (std::bit_cast<std::uint32_t>(f[k]) ^ std::bit_cast<std::uint32_t>(f[first_row[k]]));
+  return diff != 0;
+}
+
+void relabel(std::size_t n, std::uint32_t* cells, const std::uint32_t* to, std::uint32_t first, std::size_t) noexcept {
+  for (std::size_t k = 0; k < n; ++k) cells[k] = to[cells[k] - first];
+}
+
 // A decaying conductance reaches subnormal numbers, whose arithmetic is ~100x slower, in
 // under a second without input; below 1e-200 nS it is zero for any potential we resolve.
 inline double flush_tiny(double g_ns) noexcept { return g_ns < 1e-200 ? 0.0 : g_ns; }
@@ -147,8 +161,8 @@ void exp_values(std::size_t n, const double* x, double* y) noexcept {
   for (std::size_t i = 0; i < n; ++i) y[i] = branchless_exp(x[i]);
 }
 
-const VectorKernels kPortable{"portable", advance_granule_classes, advance_purkinje_cells, advance_dcn_cells,
-                              exp_values};
+const VectorKernels kPortable{"portable",        advance_granule_classes, any_row_left_its_group, relabel,
+                              advance_purkinje_cells, advance_dcn_cells,     exp_values};
 
 }  // namespace
 

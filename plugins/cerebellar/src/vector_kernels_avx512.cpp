@@ -29,20 +29,66 @@ inline std::size_t append_set_bits(unsigned m, std::size_t base, std::uint32_t* 
   return n;
 }
 
+// Tables of up to 128 entries (of 4 bytes) held in 8 registers: a look-up is four
+// two-register permutes and three blends, where a gather of 16 costs several times that.
+constexpr std::size_t kTableEntries = 128;
+
+struct Table128 {
+  __m512i part[8];
+};
+
+PURKINJE_AVX512 inline Table128 load_table(const void* values, std::size_t n) noexcept {
+  Table128 t;
+  const auto* p = static_cast<const std::uint32_t*>(values);
+  for (std::size_t b = 0; b < 8; ++b)
+    t.part[b] = 16 * b < n ? _mm512_maskz_loadu_epi32(tail_mask16(n - 16 * b), p + 16 * b) : _mm512_setzero_si512();
+  return t;
+}
+
+PURKINJE_AVX512 inline __m512i look_up(const Table128& t, __m512i index) noexcept {
+  const __m512i a = _mm512_permutex2var_epi32(t.part[0], index, t.part[1]);
+  const __m512i b = _mm512_permutex2var_epi32(t.part[2], index, t.part[3]);
+  const __m512i c = _mm512_permutex2var_epi32(t.part[4], index, t.part[5]);
+  const __m512i d = _mm512_permutex2var_epi32(t.part[6], index, t.part[7]);
+  const __mmask16 bit5 = _mm512_test_epi32_mask(index, _mm512_set1_epi32(32));
+  const __mmask16 bit6 = _mm512_test_epi32_mask(index, _mm512_set1_epi32(64));
+  return _mm512_mask_blend_epi32(bit6, _mm512_mask_blend_epi32(bit5, a, b), _mm512_mask_blend_epi32(bit5, c, d));
+}
+
+PURKINJE_AVX512 inline __m512 look_up_ps(const Table128& t, __m512i index) noexcept {
+  return _mm512_castsi512_ps(look_up(t, index));
+}
+
 PURKINJE_AVX512 std::size_t advance_granule_classes(const GranuleStep& p, std::size_t n, float* v, std::int32_t* r,
                                                     const std::uint32_t* ab, const std::uint32_t* cd,
                                                     std::uint32_t* fired) noexcept {
   const __m512 gl = _mm512_set1_ps(p.gl), gl_el = _mm512_set1_ps(p.gl_el), e_exc = _mm512_set1_ps(p.e_exc);
   const __m512 el = _mm512_set1_ps(p.el), vthr = _mm512_set1_ps(p.vthr);
   const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi32(1);
+  const bool in_registers = p.pairs <= kTableEntries;
+  Table128 t_g_ab{}, t_f_ab{}, t_g_cd{}, t_f_cd{};
+  if (in_registers) {
+    t_g_ab = load_table(p.g_ab, p.pairs);
+    t_f_ab = load_table(p.f_ab, p.pairs);
+    t_g_cd = load_table(p.g_cd, p.pairs);
+    t_f_cd = load_table(p.f_cd, p.pairs);
+  }
   std::size_t n_fired = 0;
   for (std::size_t i = 0; i < n; i += 16) {
     const __mmask16 m = tail_mask16(n - i);
     const __m512i i_ab = _mm512_maskz_loadu_epi32(m, ab + i), i_cd = _mm512_maskz_loadu_epi32(m, cd + i);
-    const __m512 g_ab = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), m, i_ab, p.g_ab, 4);
-    const __m512 f_ab = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), m, i_ab, p.f_ab, 4);
-    const __m512 g_cd = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), m, i_cd, p.g_cd, 4);
-    const __m512 f_cd = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), m, i_cd, p.f_cd, 4);
+    __m512 g_ab, f_ab, g_cd, f_cd;
+    if (in_registers) {
+      g_ab = look_up_ps(t_g_ab, i_ab);
+      f_ab = look_up_ps(t_f_ab, i_ab);
+      g_cd = look_up_ps(t_g_cd, i_cd);
+      f_cd = look_up_ps(t_f_cd, i_cd);
+    } else {
+      g_ab = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), m, i_ab, p.g_ab, 4);
+      f_ab = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), m, i_ab, p.f_ab, 4);
+      g_cd = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), m, i_cd, p.g_cd, 4);
+      f_cd = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), m, i_cd, p.f_cd, 4);
+    }
     const __m512 g = _mm512_add_ps(g_ab, g_cd);
     const __m512 v_inf = _mm512_div_ps(_mm512_add_ps(gl_el, _mm512_mul_ps(g, e_exc)), _mm512_add_ps(gl, g));
     const __m512 v_old = _mm512_maskz_loadu_ps(m, v + i);
@@ -58,10 +104,46 @@ PURKINJE_AVX512 std::size_t advance_granule_classes(const GranuleStep& p, std::s
   return n_fired;
 }
 
+PURKINJE_AVX512 bool any_row_left_its_group(std::size_t n, const float* g, const float* f,
+                                            const std::uint32_t* first_row) noexcept {
+  const bool in_registers = n <= kTableEntries;
+  Table128 t_g{}, t_f{};
+  if (in_registers) {
+    t_g = load_table(g, n);
+    t_f = load_table(f, n);
+  }
+  __m512i diff = _mm512_setzero_si512();
+  for (std::size_t k = 0; k < n; k += 16) {
+    const __mmask16 m = tail_mask16(n - k);
+    const __m512i first = _mm512_maskz_loadu_epi32(m, first_row + k);
+    const __m512i g_first = in_registers ? look_up(t_g, first) : _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), m, first, g, 4);
+    const __m512i f_first = in_registers ? look_up(t_f, first) : _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), m, first, f, 4);
+    const __m512i g_row = _mm512_maskz_loadu_epi32(m, g + k), f_row = _mm512_maskz_loadu_epi32(m, f + k);
+    diff = _mm512_or_si512(diff, _mm512_maskz_xor_epi32(m, g_row, g_first));
+    diff = _mm512_or_si512(diff, _mm512_maskz_xor_epi32(m, f_row, f_first));
+  }
+  return _mm512_test_epi32_mask(diff, diff) != 0;
+}
+
+PURKINJE_AVX512 void relabel(std::size_t n, std::uint32_t* cells, const std::uint32_t* to, std::uint32_t first,
+                             std::size_t slots) noexcept {
+  if (slots > kTableEntries) {
+    for (std::size_t k = 0; k < n; ++k) cells[k] = to[cells[k] - first];
+    return;
+  }
+  const Table128 t = load_table(to, slots);
+  const __m512i base = _mm512_set1_epi32(static_cast<int>(first));
+  for (std::size_t k = 0; k < n; k += 16) {
+    const __mmask16 m = tail_mask16(n - k);
+    const __m512i local = _mm512_sub_epi32(_mm512_maskz_loadu_epi32(m, cells + k), base);
+    _mm512_mask_storeu_epi32(cells + k, m, look_up(t, local));
+  }
+}
+
 // exp(x) = 2^k 2^(j/16) e^r: x 16/ln2 rounds to n = 16 k + j, r = x - n ln2/16 (Cody-Waite,
 // |r| <= ln2/32), 2^(j/16) from a 16-entry table held in two registers (a permute, no
 // gather), e^r - 1 by Taylor to r^7 (remainder < 2e-18), the table value times (1 + that) in
-// one fused step, then 2^k by scalef. Within 1 ulp of std::exp (test_vector_kernels.cpp).
+// one fused step, then 2^k. Within 1 ulp of std::exp (test_vector_kernels.cpp).
 PURKINJE_AVX512 inline __m512d exp_pd(__m512d x) noexcept {
   x = _mm512_min_pd(_mm512_max_pd(x, _mm512_set1_pd(-700.0)), _mm512_set1_pd(700.0));
   const __m512d shift = _mm512_set1_pd(0x1.8p52);  // adding it rounds to an integer held in the low bits
@@ -69,22 +151,24 @@ PURKINJE_AVX512 inline __m512d exp_pd(__m512d x) noexcept {
   const __m512d n = _mm512_sub_pd(t, shift);
   __m512d r = _mm512_fnmadd_pd(n, _mm512_set1_pd(6.93147180369123816490e-01 / 16.0), x);
   r = _mm512_fnmadd_pd(n, _mm512_set1_pd(1.90821492927058770002e-10 / 16.0), r);
-  const __m512d low = _mm512_setr_pd(0x1p+0, 0x1.0b5586cf9890fp+0, 0x1.172b83c7d517bp+0, 0x1.2387a6e756238p+0,
+  const __m512d first = _mm512_setr_pd(0x1p+0, 0x1.0b5586cf9890fp+0, 0x1.172b83c7d517bp+0, 0x1.2387a6e756238p+0,
                                      0x1.306fe0a31b715p+0, 0x1.3dea64c123422p+0, 0x1.4bfdad5362a27p+0,
                                      0x1.5ab07dd485429p+0);
-  const __m512d high = _mm512_setr_pd(0x1.6a09e667f3bcdp+0, 0x1.7a11473eb0187p+0, 0x1.8ace5422aa0dbp+0,
+  const __m512d second = _mm512_setr_pd(0x1.6a09e667f3bcdp+0, 0x1.7a11473eb0187p+0, 0x1.8ace5422aa0dbp+0,
                                       0x1.9c49182a3f09p+0, 0x1.ae89f995ad3adp+0, 0x1.c199bdd85529cp+0,
                                       0x1.d5818dcfba487p+0, 0x1.ea4afa2a490dap+0);
-  const __m512d table = _mm512_permutex2var_pd(low, _mm512_castpd_si512(t), high);  // index: the low 4 bits of n
-  __m512d q = _mm512_fmadd_pd(r, _mm512_set1_pd(1.0 / 5040.0), _mm512_set1_pd(1.0 / 720.0));
-  q = _mm512_fmadd_pd(q, r, _mm512_set1_pd(1.0 / 120.0));
-  q = _mm512_fmadd_pd(q, r, _mm512_set1_pd(1.0 / 24.0));
-  q = _mm512_fmadd_pd(q, r, _mm512_set1_pd(1.0 / 6.0));
-  q = _mm512_fmadd_pd(q, r, _mm512_set1_pd(0.5));
-  q = _mm512_fmadd_pd(q, r, _mm512_set1_pd(1.0));
-  q = _mm512_mul_pd(q, r);  // e^r - 1
-  const __m512d k = _mm512_roundscale_pd(_mm512_mul_pd(n, _mm512_set1_pd(1.0 / 16.0)), _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
-  return _mm512_scalef_pd(_mm512_fmadd_pd(table, q, table), k);
+  const __m512d table = _mm512_permutex2var_pd(first, _mm512_castpd_si512(t), second);  // index: the low 4 bits of n
+  // Estrin's scheme: the PC and DCN loops wait on this chain, so it is kept short.
+  const __m512d r2 = _mm512_mul_pd(r, r), r4 = _mm512_mul_pd(r2, r2);
+  const __m512d p01 = _mm512_fmadd_pd(r, _mm512_set1_pd(0.5), _mm512_set1_pd(1.0));
+  const __m512d p23 = _mm512_fmadd_pd(r, _mm512_set1_pd(1.0 / 24.0), _mm512_set1_pd(1.0 / 6.0));
+  const __m512d p45 = _mm512_fmadd_pd(r, _mm512_set1_pd(1.0 / 720.0), _mm512_set1_pd(1.0 / 120.0));
+  const __m512d low = _mm512_fmadd_pd(r2, p23, p01), high = _mm512_fmadd_pd(r2, _mm512_set1_pd(1.0 / 5040.0), p45);
+  const __m512d q = _mm512_mul_pd(_mm512_fmadd_pd(r4, high, low), r);  // e^r - 1
+  // 2^k into the exponent field: |x| <= 700 keeps the result normal.
+  const __m512i k = _mm512_srai_epi64(_mm512_sub_epi64(_mm512_castpd_si512(t), _mm512_castpd_si512(shift)), 4);
+  return _mm512_castsi512_pd(
+      _mm512_add_epi64(_mm512_castpd_si512(_mm512_fmadd_pd(table, q, table)), _mm512_slli_epi64(k, 52)));
 }
 
 // g < 1e-200 nS is zero (as flush_tiny in the portable loop: no subnormal arithmetic).
@@ -180,7 +264,8 @@ PURKINJE_AVX512 void exp_values(std::size_t n, const double* x, double* y) noexc
   }
 }
 
-const VectorKernels kAvx512{"avx512", advance_granule_classes, advance_purkinje_cells, advance_dcn_cells, exp_values};
+const VectorKernels kAvx512{"avx512",        advance_granule_classes, any_row_left_its_group, relabel,
+                            advance_purkinje_cells, advance_dcn_cells,   exp_values};
 
 }  // namespace
 

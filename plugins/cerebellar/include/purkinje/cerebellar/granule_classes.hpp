@@ -10,9 +10,9 @@
 // cd) by value does not split. A split happens when a fibre starts firing (or, rarely, when a
 // rounding coincidence ends): only the cells of rows and columns that left their group are
 // re-keyed, by (state, new groups), so cells that converged to the same state merge. When a
-// joint's class slots grow by 1/16, its classes of equal state and groups merge and the
-// slots are compacted. With one active fibre per subgroup a joint's 10^4 cells fall into
-// tens of classes. The partition is checked first against the last one (usually unchanged).
+// joint's class count grows by 1/16, its classes of equal state and groups merge. With one
+// active fibre per subgroup a joint's 10^4 cells fall into tens of classes. The partition is
+// checked first against the last one (usually unchanged).
 //
 // Lists-free: a cell holds its class's slot, nothing more. A class's state sits in its slot,
 // slots in update order (one vector pass over a joint's slots, vector_kernels.hpp). Every
@@ -70,7 +70,10 @@ class GranuleClasses {
   void insert_slot(KeySlot& slot, std::uint64_t state, std::uint64_t groups, std::uint32_t cls) noexcept;
   std::uint64_t state_key(std::uint32_t c) const noexcept;
   std::uint64_t groups_key(std::size_t j, std::uint32_t ab, std::uint32_t cd) const noexcept;
-  void merge_and_compact(std::size_t j) noexcept;
+  void release(std::size_t j, std::uint32_t c) noexcept;
+  void merge_equal_classes(std::size_t j) noexcept;
+  void compact(std::size_t j) noexcept;
+  void relabel(std::size_t j) noexcept;
   std::uint32_t new_class(std::size_t j, float v, std::int32_t r, std::uint32_t ab, std::uint32_t cd) noexcept;
   void update_classes(std::size_t j) noexcept;
   void emit_fired(std::size_t j, std::size_t n_fired) noexcept;
@@ -107,11 +110,13 @@ class GranuleClasses {
   std::vector<std::uint32_t> stay_;
 
   // Class slots: joint j owns [j * slot_capacity_, (j + 1) * slot_capacity_), used up to
-  // slots_[j]; a slot whose count fell to 0 stays until the next compaction (it may be
-  // computed, but no cell names it). State, a representative row and column (local pair
+  // slots_[j]; a slot whose count fell to 0 is free (it may be computed, but no cell names
+  // it) and is reused by a later class. State, a representative row and column (local pair
   // indices) and the member count per slot; per cell its class's slot.
   std::size_t slot_capacity_ = 0;
-  std::vector<std::size_t> slots_, live_, slot_limit_;
+  std::vector<std::size_t> slots_, live_, live_limit_, free_count_;
+  std::vector<std::uint32_t> free_;  // per joint, slot_capacity_ entries
+  std::vector<std::uint8_t> is_free_;  // per slot
   std::vector<float> v_mv_;
   std::vector<std::int32_t> refractory_;
   std::vector<std::uint32_t> rep_ab_, rep_cd_, count_;
@@ -123,7 +128,10 @@ class GranuleClasses {
   };
   std::vector<Moved> moved_;
   std::uint32_t pass_ = 0;
-  std::vector<std::uint32_t> new_slot_;  // compaction: old slot -> new slot
+  std::vector<std::uint32_t> new_slot_;  // merging and compaction: old slot -> new slot
+  // Merged classes whose members are renamed one class at a time (more: through new_slot_).
+  static constexpr std::size_t kFewMerged = 4;
+  std::uint32_t merged_[kFewMerged] = {};
 
   std::vector<KeySlot> table_;  // open addressing, cleared by stamp
   std::uint32_t stamp_ = 0;

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -50,8 +51,10 @@ class LtdHistory {
     std::uint32_t gc;
     std::uint32_t previous_slot;  // where the cell's previous arrival sits in the ring
     std::int64_t substep;
-    std::int64_t previous;  // absolute index of the cell's previous arrival, -1: none
+    std::int64_t previous;      // absolute index of the cell's previous arrival, -1: none
+    std::int64_t next_substep;  // when the cell's next arrival came, kNever: not yet
   };
+  static constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
   struct Cell {
     std::uint32_t gc, first_dw, n_dws;  // its arrivals' updates: dws_[first_dw, first_dw + n_dws)
   };
@@ -64,8 +67,6 @@ class LtdHistory {
   std::int64_t recorded_ = 0;  // arrivals ever recorded; arrival a sits at a % capacity
   std::int64_t valid_from_ = 0;  // the first arrival since clear()
   std::vector<std::int64_t> last_;  // per GC: absolute index of its newest arrival, -1: none
-  std::vector<std::uint32_t> seen_;  // per GC: the spike (stamp) that walked it last
-  std::uint32_t stamp_ = 0;
   std::vector<float> kernel_f_;  // beta k as the float the weights add
   std::size_t min_lag_ = 0, max_lag_ = 0, pcs_ = 0;
   float w_min_ = 0.0f;

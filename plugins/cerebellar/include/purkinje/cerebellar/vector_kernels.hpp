@@ -17,6 +17,7 @@ namespace purkinje::cerebellar {
 // expressions: the pair tables of the joint and the cell constants.
 struct GranuleStep {
   const float *g_ab = nullptr, *f_ab = nullptr, *g_cd = nullptr, *f_cd = nullptr;
+  std::size_t pairs = 0;  // entries of each table
   float gl = 0, gl_el = 0, e_exc = 0, el = 0, vthr = 0;
 };
 
@@ -28,6 +29,13 @@ struct VectorKernels {
   std::size_t (*advance_granule_classes)(const GranuleStep& step, std::size_t n, float* v, std::int32_t* r,
                                          const std::uint32_t* ab, const std::uint32_t* cd,
                                          std::uint32_t* fired) noexcept = nullptr;
+  // True when some row k of n has a value (g[k], f[k]) that differs, bitwise, from that of
+  // row first_row[k] (< n): a group of equal pair values split.
+  bool (*any_row_left_its_group)(std::size_t n, const float* g, const float* f,
+                                 const std::uint32_t* first_row) noexcept = nullptr;
+  // cells[k] = to[cells[k] - first] for k < n (every cells[k] - first < slots).
+  void (*relabel)(std::size_t n, std::uint32_t* cells, const std::uint32_t* to, std::uint32_t first,
+                  std::size_t slots) noexcept = nullptr;
   // LifStepper::advance for n Purkinje cells (AMPA only; refractory substeps held as whole
   // doubles); writes the indices of the cells that fired to `fired` (ascending) and returns
   // their number. `scratch`: n doubles.
