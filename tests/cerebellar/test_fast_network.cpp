@@ -39,7 +39,17 @@ struct Drive {
         mossy(s, std::vector<JointFieldRanges>(s.joints, JointFieldRanges{{{-1, 1}, {-1, 1}, {-4, 4}, {-4, 4}}})),
         climbing(s, ClimbingFibreParams{}, 0.002, 1234), mf(4 * s.joints), cf(s.pc_count()), error(s.joints) {}
 
+  // Before step `random_until`, every MF fires with probability 1/2 each step instead: many
+  // distinct fibre traces, so many granule classes, which the circle's input then merges.
+  long random_until = 0;
+  std::vector<std::uint32_t> random_mf;
+
   void next(long step) {
+    if (step < random_until) {
+      random_mf.clear();
+      for (std::uint32_t m = 0; m < shape.mf_count(); ++m)
+        if (noise.uniform() < 0.5) random_mf.push_back(m);
+    }
     const double t = 0.002 * static_cast<double>(step), lag = 0.05;
     JointVector qd{}, qa{}, vd{}, va{};
     for (std::size_t j = 0; j < shape.joints; ++j) {
@@ -55,6 +65,7 @@ struct Drive {
     n_cf = climbing.encode(error, cf);
   }
   std::span<const std::uint32_t> cfs() const { return {cf.data(), n_cf}; }
+  std::span<const std::uint32_t> mfs(long step) const { return step < random_until ? random_mf : mf; }
 };
 
 double max_abs_diff(std::span<const double> a, std::span<const double> b) {
@@ -67,16 +78,18 @@ double max_abs_diff(std::span<const double> a, std::span<const double> b) {
 // counts and DCN spikes; at the end the same GC potentials and weights, bit for bit. PC and
 // DCN potentials differ by rounding only (one reciprocal, SIMD): a potential of tens of mV
 // resolves 1e-14 mV in double, so 1e-9 mV allows rounding and nothing else.
-void expect_same_spike_trains(const NetworkShape& shape, long steps, const VectorKernels& kernels = best_kernels()) {
+void expect_same_spike_trains(const NetworkShape& shape, long steps, const VectorKernels& kernels = best_kernels(),
+                              long random_steps = 0) {
   CerebellarNetwork ref(shape, NetworkParams{});
   FastCerebellarNetwork fast(shape, NetworkParams{}, kernels);
   Drive drive(shape);
+  drive.random_until = random_steps;
   double worst_pc = 0.0, worst_dcn = 0.0;
   std::size_t max_classes = 0;
   for (long n = 0; n < steps; ++n) {
     drive.next(n);
-    ref.step(drive.mf, drive.cfs());
-    fast.step(drive.mf, drive.cfs());
+    ref.step(drive.mfs(n), drive.cfs());
+    fast.step(drive.mfs(n), drive.cfs());
     const auto a = ref.last_gc_spikes(), b = fast.last_gc_spikes();
     ASSERT_EQ(a.size(), b.size()) << "step " << n;
     for (std::size_t k = 0; k < a.size(); ++k) {
@@ -106,10 +119,17 @@ void expect_same_spike_trains(const NetworkShape& shape, long steps, const Vecto
   EXPECT_GT(fast.granule_rekeyed_cells(), 0u);  // the fibres moved: classes split and merged
   EXPECT_EQ(fast.ltd_stats().deferred_updates, 0u);
   std::printf("%s kernels, %ld steps: spikes gc %llu pc %llu dcn %llu cf %llu; max |dV| pc %.2e dcn %.2e mV; "
-              "<= %zu GC classes of %zu cells; %llu cells re-keyed\n",
+              "<= %zu GC classes of %zu cells; %llu cells re-keyed, %llu merges, %llu compactions\n",
               kernels.name, steps, static_cast<unsigned long long>(t.gc), static_cast<unsigned long long>(t.pc),
               static_cast<unsigned long long>(t.dcn), static_cast<unsigned long long>(t.cf), worst_pc, worst_dcn,
-              max_classes, shape.gc_count(), static_cast<unsigned long long>(fast.granule_rekeyed_cells()));
+              max_classes, shape.gc_count(), static_cast<unsigned long long>(fast.granule_rekeyed_cells()),
+              static_cast<unsigned long long>(fast.granule().merges()),
+              static_cast<unsigned long long>(fast.granule().compactions()));
+  EXPECT_GT(fast.granule().merges(), 0u);
+  if (random_steps > 0) {  // the classes of random input gave way
+    EXPECT_GT(fast.granule().compactions(), 0u);
+    EXPECT_LT(fast.granule_class_count(), max_classes / 10);
+  }
 }
 
 TEST(FastNetwork, SameSpikeTrainsAsTheReferenceForTenSecondsOfCircleInput) {
@@ -119,6 +139,13 @@ TEST(FastNetwork, SameSpikeTrainsAsTheReferenceForTenSecondsOfCircleInput) {
 // The same with the portable loops, which a CPU without AVX-512 (and aarch64) runs.
 TEST(FastNetwork, SameSpikeTrainsAsTheReferenceWithThePortableKernels) {
   expect_same_spike_trains(NetworkShape{6, 6, 10}, 5000, portable_kernels());
+}
+
+// Random fibre input first (hundreds of classes a joint), then the circle's: the classes
+// merge and the joints' slots are compacted, with either kernels.
+TEST(FastNetwork, SameSpikeTrainsAsTheReferenceWhenRandomInputGivesWayToTheCircle) {
+  for (const VectorKernels* kernels : {&best_kernels(), &portable_kernels()})
+    expect_same_spike_trains(NetworkShape{6, 6, 10}, 2000, *kernels, 400);
 }
 
 // The paper's sizes (10 fields per variable, 60,000 GC, 600 PC): the grouping of 100 pairs

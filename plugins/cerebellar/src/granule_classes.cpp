@@ -9,6 +9,9 @@ namespace {
 
 // Live classes a joint may hold before its classes of equal state and input are merged.
 constexpr std::size_t kMinLiveLimit = 64;
+// Substeps after which a joint's classes are merged even though their count did not grow
+// (classes of equal input converge to one state: after a burst of varied input, for one).
+constexpr std::size_t kMergeEvery = 1024;
 // Free slots a joint may hold beyond its live classes before it is compacted.
 constexpr std::size_t kMinSlotLimit = 64;
 // A re-keying or merging pass meets tens of keys, rarely thousands: it starts in a table that
@@ -86,6 +89,7 @@ GranuleClasses::GranuleClasses(const NetworkShape& shape, const LifStepper& gran
   slots_.assign(shape.joints, 0);
   live_.assign(shape.joints, 0);
   free_count_.assign(shape.joints, 0);
+  since_merge_.assign(shape.joints, 0);
   live_limit_.assign(shape.joints, kMinLiveLimit);
   cls_.assign(n_gc, 0);
   std::size_t table = 16;
@@ -108,6 +112,7 @@ void GranuleClasses::reset() noexcept {
   for (std::size_t j = 0; j < shape_.joints; ++j) {
     slots_[j] = free_count_[j] = 0;
     live_limit_[j] = kMinLiveLimit;
+    since_merge_[j] = j * kMergeEvery / shape_.joints;  // the joints' merges in different ticks
     const std::uint32_t c = new_class(j, el, 0, 0, 0);
     count_[c] = static_cast<std::uint32_t>(cells_per_joint_);
     live_[j] = 1;
@@ -132,16 +137,21 @@ std::span<const std::uint32_t> GranuleClasses::advance() noexcept {
   for (std::size_t j = 0; j < shape_.joints; ++j) {
     const std::size_t base = j * mm_;
     tabulate_pairs(j);
-    const bool rows_split = group_side(j, &g_ab_[base], &f_ab_[base], &row_group_[base], &prev_row_group_[base],
+    // Now and then the groups are made afresh though none split (and the classes merged
+    // below): groups that came to share a value become one.
+    const bool regroup = since_merge_[j] + 1 >= kMergeEvery;
+    const bool rows_split = group_side(regroup, &g_ab_[base], &f_ab_[base], &row_group_[base], &prev_row_group_[base],
                                        &row_first_[base], &prev_row_first_[base], &row_moves_[base], row_groups_[j],
                                        &row_first_row_[base]);
-    const bool cols_split = group_side(j, &g_cd_[base], &f_cd_[base], &col_group_[base], &prev_col_group_[base],
+    const bool cols_split = group_side(regroup, &g_cd_[base], &f_cd_[base], &col_group_[base], &prev_col_group_[base],
                                        &col_first_[base], &prev_col_first_[base], &col_moves_[base], col_groups_[j],
                                        &col_first_row_[base]);
     if (rows_split || cols_split) rekey_movers(j);
-    if (live_[j] > live_limit_[j]) {
+    // Merged when the count grows, and now and then (classes also converge without growing).
+    if (live_[j] > live_limit_[j] || ++since_merge_[j] >= kMergeEvery) {
       merge_equal_classes(j);
       live_limit_[j] = std::max(kMinLiveLimit, live_[j] + live_[j] / 16);
+      since_merge_[j] = 0;
     }
     if (slots_[j] > 2 * live_[j] + kMinSlotLimit) compact(j);
     update_classes(j);
@@ -173,14 +183,14 @@ void GranuleClasses::tabulate_pairs(std::size_t j) noexcept {
   tabulate_joint(M, leak_, mean, factor, &g_ab_[base], &f_ab_[base], &g_cd_[base], &f_cd_[base]);
 }
 
-bool GranuleClasses::group_side(std::size_t, const float* g, const float* f, std::uint32_t* group,
+bool GranuleClasses::group_side(bool regroup, const float* g, const float* f, std::uint32_t* group,
                                 std::uint32_t* prev_group, std::uint32_t* first_of_group, std::uint32_t* prev_first,
                                 std::uint8_t* moves, std::size_t& n_groups, std::uint32_t* first_row) noexcept {
   const std::size_t n_prev = n_groups;
   // The common case (99 % of substeps in the bench): no old group split. The old groups are
   // then still valid (two that now share a value stay apart until the next full pass: exact,
   // only less merged). first_row[k] = first_of_group[prev_group[k]], kept since that pass.
-  if (!kernels_.any_row_left_its_group(mm_, g, f, first_row)) {
+  if (!regroup && !kernels_.any_row_left_its_group(mm_, g, f, first_row)) {
     std::copy_n(prev_group, mm_, group);
     std::fill_n(moves, mm_, std::uint8_t{0});
     return false;
@@ -384,8 +394,9 @@ void GranuleClasses::merge_equal_classes(std::size_t j) noexcept {
     if (merged < kFewMerged) merged_[merged] = c;
     ++merged;
   }
+  if (merged != 0) ++merges_;
   if (merged > kFewMerged) {
-    relabel(j);
+    relabel(j, slots_[j]);
     return;
   }
   // A few: one branch-free (vectorised) pass over the joint's cells each.
@@ -411,14 +422,16 @@ void GranuleClasses::compact(std::size_t j) noexcept {
     count_[kept] = count_[c];
     ++kept;
   }
+  relabel(j, slots_[j]);
+  ++compactions_;
   slots_[j] = kept - first_slot;
   free_count_[j] = 0;
-  relabel(j);
 }
 
-void GranuleClasses::relabel(std::size_t j) noexcept {
+// Every cell of joint j to new_slot_ of its class (one of the joint's first `slots`).
+void GranuleClasses::relabel(std::size_t j, std::size_t slots) noexcept {
   const auto first_slot = static_cast<std::uint32_t>(j * slot_capacity_);
-  kernels_.relabel(cells_per_joint_, &cls_[j * cells_per_joint_], &new_slot_[first_slot], first_slot, slots_[j]);
+  kernels_.relabel(cells_per_joint_, &cls_[j * cells_per_joint_], &new_slot_[first_slot], first_slot, slots);
 }
 
 std::uint32_t GranuleClasses::new_class(std::size_t j, float v, std::int32_t r, std::uint32_t ab,

@@ -63,6 +63,7 @@ class FastCerebellarNetwork {
   std::span<const double> dcn_potentials_mv() const noexcept { return dcn_v_mv_; }
   std::size_t granule_class_count() const noexcept { return granule_.class_count(); }
   std::uint64_t granule_rekeyed_cells() const noexcept { return granule_.rekeyed_cells(); }
+  const GranuleClasses& granule() const noexcept { return granule_; }
 
  private:
   void deliver(std::int64_t s) noexcept;

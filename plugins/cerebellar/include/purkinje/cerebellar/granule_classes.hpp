@@ -48,9 +48,12 @@ class GranuleClasses {
 
   float potential_mv(std::uint32_t gc) const noexcept { return v_mv_[cls_[gc]]; }
   int refractory_left(std::uint32_t gc) const noexcept { return refractory_[cls_[gc]]; }
-  // Live classes now, and cells re-keyed since construction (work done on input changes).
+  // Live classes now; since construction, cells re-keyed (work done on input changes),
+  // merging passes that merged classes and compactions of a joint's slots.
   std::size_t class_count() const noexcept;
   std::uint64_t rekeyed_cells() const noexcept { return rekeyed_; }
+  std::uint64_t merges() const noexcept { return merges_; }
+  std::uint64_t compactions() const noexcept { return compactions_; }
 
  private:
   struct KeySlot {
@@ -58,8 +61,9 @@ class GranuleClasses {
     std::uint32_t cls = 0, stamp = 0;
   };
   void tabulate_pairs(std::size_t j) noexcept;
-  // Groups the MM pair values of one side of joint j; true when a group split.
-  bool group_side(std::size_t j, const float* g, const float* f, std::uint32_t* group, std::uint32_t* prev_group,
+  // Groups the MM pair values of one side of a joint (afresh when `regroup`, else only when
+  // a group split); true when one split.
+  bool group_side(bool regroup, const float* g, const float* f, std::uint32_t* group, std::uint32_t* prev_group,
                   std::uint32_t* first_of_group, std::uint32_t* prev_first, std::uint8_t* moves,
                   std::size_t& n_groups, std::uint32_t* first_row) noexcept;
   void next_group_stamp() noexcept;
@@ -73,7 +77,7 @@ class GranuleClasses {
   void release(std::size_t j, std::uint32_t c) noexcept;
   void merge_equal_classes(std::size_t j) noexcept;
   void compact(std::size_t j) noexcept;
-  void relabel(std::size_t j) noexcept;
+  void relabel(std::size_t j, std::size_t slots) noexcept;
   std::uint32_t new_class(std::size_t j, float v, std::int32_t r, std::uint32_t ab, std::uint32_t cd) noexcept;
   void update_classes(std::size_t j) noexcept;
   void emit_fired(std::size_t j, std::size_t n_fired) noexcept;
@@ -114,7 +118,7 @@ class GranuleClasses {
   // it) and is reused by a later class. State, a representative row and column (local pair
   // indices) and the member count per slot; per cell its class's slot.
   std::size_t slot_capacity_ = 0;
-  std::vector<std::size_t> slots_, live_, live_limit_, free_count_;
+  std::vector<std::size_t> slots_, live_, live_limit_, free_count_, since_merge_;
   std::vector<std::uint32_t> free_;  // per joint, slot_capacity_ entries
   std::vector<std::uint8_t> is_free_;  // per slot
   std::vector<float> v_mv_;
@@ -145,7 +149,7 @@ class GranuleClasses {
   std::vector<std::uint8_t> slot_fired_, row_group_fired_, col_group_fired_;
   std::vector<std::uint32_t> fired_;
   std::size_t fired_count_ = 0;
-  std::uint64_t rekeyed_ = 0;
+  std::uint64_t rekeyed_ = 0, merges_ = 0, compactions_ = 0;
 };
 
 }  // namespace purkinje::cerebellar
