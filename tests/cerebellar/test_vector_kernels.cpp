@@ -4,6 +4,7 @@
 // against std::exp. On a CPU without AVX-512 (or aarch64) the widest set is the portable one.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -136,6 +137,30 @@ TEST(VectorKernels, RelabelOfEachSetRenamesEveryCell) {
     }
     best_kernels().relabel(cells.size(), cells.data(), to.data(), first, slots);
     EXPECT_EQ(cells, expected) << slots << " slots";
+  }
+}
+
+// A PF spike's row of 603 weights (a tail past 16), some near the maximum so the clip acts,
+// onto the PCs' conductances: the same bits from each set, learning on and off.
+TEST(VectorKernels, ParallelFibreTransmissionOfEachSetIsThePortableOneBitForBit) {
+  Xoshiro256 rng(5);
+  const std::size_t n = 603;
+  std::vector<float> w(n);
+  std::vector<double> g(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    w[i] = static_cast<float>(i % 7 == 0 ? between(rng, 4.999, 5.0) : between(rng, 0.0, 5.0));
+    g[i] = between(rng, 0.0, 30.0);
+  }
+  for (bool learning : {true, false}) {
+    std::vector<float> w_ref = w, w_got = w;
+    std::vector<double> g_ref = g, g_got = g;
+    portable_kernels().transmit_parallel_fibre(n, w_ref.data(), g_ref.data(), 0.002f, 5.0f, learning);
+    best_kernels().transmit_parallel_fibre(n, w_got.data(), g_got.data(), 0.002f, 5.0f, learning);
+    EXPECT_EQ(w_got, w_ref) << "learning " << learning;
+    EXPECT_EQ(g_got, g_ref) << "learning " << learning;
+    EXPECT_EQ(w_ref == w, !learning);
+    EXPECT_EQ(w_ref[0], learning ? std::min(w[0] + 0.002f, 5.0f) : w[0]);
+    EXPECT_EQ(g_ref[1], g[1] + w[1]);
   }
 }
 

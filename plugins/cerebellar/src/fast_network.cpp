@@ -136,10 +136,8 @@ void FastCerebellarNetwork::deliver(std::int64_t s) noexcept {
   const auto w_max = static_cast<float>(w.pf_pc_max_ns);
   double* const g = pc_ampa_ns_.data();
   for (std::uint32_t gc : pf_line_.due(s)) {
-    float* const row = weights_.data() + static_cast<std::size_t>(gc) * n_pc;
-    for (std::size_t i = 0; i < n_pc; ++i) g[i] += row[i];
-    if (pl.learning)
-      for (std::size_t i = 0; i < n_pc; ++i) row[i] = std::min(row[i] + ltp, w_max);
+    kernels_.transmit_parallel_fibre(n_pc, weights_.data() + static_cast<std::size_t>(gc) * n_pc, g, ltp, w_max,
+                                     pl.learning);
     ltd_.record(gc, s);
   }
   pf_line_.clear(s);

@@ -287,21 +287,34 @@ void GranuleClasses::rekey_movers(std::size_t j) noexcept {
     std::fill(moved_.begin(), moved_.end(), Moved{});
     pass_ = 1;
   }
-  const std::size_t first = j * cells_per_joint_;
+  const std::uint32_t* rows = &row_group_[base];
+  const std::uint32_t* cols = &col_group_[base];
+  std::uint32_t* const cells = &cls_[j * cells_per_joint_];
+  std::uint64_t moved_cells = 0;
   for (std::size_t ab = 0; ab < mm_; ++ab) {
     if (!row_moves[ab]) continue;
-    for (std::size_t cd = 0; cd < mm_; ++cd)
-      rekey(j, static_cast<std::uint32_t>(first + ab * mm_ + cd), static_cast<std::uint32_t>(ab),
-            static_cast<std::uint32_t>(cd));
+    std::uint32_t* const row = cells + ab * mm_;
+    const std::uint32_t row_group = rows[ab] << 16;
+    for (std::size_t cd = 0; cd < mm_; ++cd) row[cd] = moved_to(j, row[cd], row_group | cols[cd], ab, cd);
+    moved_cells += mm_;
   }
   for (std::size_t cd = 0; cd < mm_; ++cd) {
     if (!col_moves[cd]) continue;
     for (std::size_t ab = 0; ab < mm_; ++ab)
-      if (!row_moves[ab])
-        rekey(j, static_cast<std::uint32_t>(first + ab * mm_ + cd), static_cast<std::uint32_t>(ab),
-              static_cast<std::uint32_t>(cd));
+      if (!row_moves[ab]) {
+        std::uint32_t& cell = cells[ab * mm_ + cd];
+        cell = moved_to(j, cell, rows[ab] << 16 | cols[cd], ab, cd);
+        ++moved_cells;
+      }
   }
-  // Emptied slots are reused from the next pass on (this one's look-ups still name them).
+  rekeyed_ += moved_cells;
+  // The moves counted, and the emptied slots reused from the next pass on (this one's
+  // look-ups still name them).
+  live_[j] = 0;
+  for (auto c = static_cast<std::uint32_t>(first_slot); c < first_slot + slots_[j]; ++c) {
+    if (moved_[c].stamp == pass_) settle(c);
+    if (count_[c] != 0) ++live_[j];
+  }
   for (auto c = static_cast<std::uint32_t>(first_slot); c < first_slot + slots_[j]; ++c)
     if (count_[c] == 0 && !is_free_[c]) release(j, c);
 }
@@ -311,26 +324,37 @@ void GranuleClasses::release(std::size_t j, std::uint32_t c) noexcept {
   free_[j * slot_capacity_ + free_count_[j]++] = c;
 }
 
-// The cells of one old class and one new (row, column group) go to one new class: after
-// the first of them, the rest find it by the old class alone.
-void GranuleClasses::rekey(std::size_t j, std::uint32_t cell, std::uint32_t ab, std::uint32_t cd) noexcept {
-  const std::uint32_t c = cls_[cell];
-  const std::uint64_t groups = groups_key(j, ab, cd);
-  Moved& moved = moved_[c];
-  if (moved.stamp != pass_ || moved.groups != groups) {
-    const std::uint64_t state = state_key(c);
-    KeySlot& slot = find_slot(state, groups);
-    std::uint32_t n = slot.cls;
-    if (slot.stamp != stamp_) {
-      n = new_class(j, v_mv_[c], refractory_[c], ab, cd);
-      insert_slot(slot, state, groups, n);
-    }
-    moved = {groups, n, pass_};
+// The class a moved cell of class c, now in `groups` (row group << 16 | column group), goes
+// to: the cells of one old class and one new pair of groups go to one class, so after the
+// first of them the rest find it by the old class alone. Counted when the pass ends.
+inline std::uint32_t GranuleClasses::moved_to(std::size_t j, std::uint32_t c, std::uint32_t groups, std::size_t ab,
+                                              std::size_t cd) noexcept {
+  Moved& m = moved_[c];
+  if (m.stamp != pass_ || m.groups != groups) [[unlikely]]
+    retarget(j, c, groups, ab, cd);
+  ++m.cells;
+  return m.cls;
+}
+
+// A class of the same state and groups: one there is, one made this pass, or a new one.
+void GranuleClasses::retarget(std::size_t j, std::uint32_t c, std::uint32_t groups, std::size_t ab,
+                              std::size_t cd) noexcept {
+  if (moved_[c].stamp == pass_) settle(c);
+  const std::uint64_t state = state_key(c), key = groups_key(j, static_cast<std::uint32_t>(ab), static_cast<std::uint32_t>(cd));
+  KeySlot& slot = find_slot(state, key);
+  std::uint32_t to = slot.cls;
+  if (slot.stamp != stamp_) {
+    to = new_class(j, v_mv_[c], refractory_[c], static_cast<std::uint32_t>(ab), static_cast<std::uint32_t>(cd));
+    insert_slot(slot, state, key, to);
   }
-  cls_[cell] = moved.cls;
-  if (count_[moved.cls]++ == 0) ++live_[j];
-  if (--count_[c] == 0) --live_[j];
-  ++rekeyed_;
+  moved_[c] = {groups, to, pass_, 0};
+}
+
+void GranuleClasses::settle(std::uint32_t c) noexcept {
+  Moved& m = moved_[c];
+  count_[m.cls] += m.cells;
+  count_[c] -= m.cells;
+  m.cells = 0;
 }
 
 void GranuleClasses::next_table_stamp() noexcept {
@@ -361,12 +385,12 @@ void GranuleClasses::insert_slot(KeySlot& slot, std::uint64_t state, std::uint64
     if (s.stamp == stamp_) find_slot(s.state, s.groups) = s;
 }
 
-std::uint64_t GranuleClasses::state_key(std::uint32_t c) const noexcept {
+inline std::uint64_t GranuleClasses::state_key(std::uint32_t c) const noexcept {
   return (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(v_mv_[c])) << 32) |
          static_cast<std::uint32_t>(refractory_[c]);
 }
 
-std::uint64_t GranuleClasses::groups_key(std::size_t j, std::uint32_t ab, std::uint32_t cd) const noexcept {
+inline std::uint64_t GranuleClasses::groups_key(std::size_t j, std::uint32_t ab, std::uint32_t cd) const noexcept {
   return (static_cast<std::uint64_t>(row_group_[j * mm_ + ab]) << 32) | col_group_[j * mm_ + cd];
 }
 

@@ -1,5 +1,6 @@
 #include "purkinje/cerebellar/vector_kernels.hpp"
 
+#include <algorithm>
 #include <bit>
 
 #include "purkinje/cerebellar/branchless_exp.hpp"
@@ -50,6 +51,18 @@ PURKINJE_SIMD_CLONES bool any_row_left_its_group(std::size_t n, const float* __r
 
 void relabel(std::size_t n, std::uint32_t* cells, const std::uint32_t* to, std::uint32_t first, std::size_t) noexcept {
   for (std::size_t k = 0; k < n; ++k) cells[k] = to[cells[k] - first];
+}
+
+PURKINJE_SIMD_CLONES void transmit_parallel_fibre(std::size_t n, float* __restrict w, double* __restrict g, float ltp,
+                                                  float w_max, bool learning) noexcept {
+  if (!learning) {
+    for (std::size_t i = 0; i < n; ++i) g[i] += w[i];
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    g[i] += w[i];
+    w[i] = std::min(w[i] + ltp, w_max);
+  }
 }
 
 // A decaying conductance reaches subnormal numbers, whose arithmetic is ~100x slower, in
@@ -161,8 +174,14 @@ void exp_values(std::size_t n, const double* x, double* y) noexcept {
   for (std::size_t i = 0; i < n; ++i) y[i] = branchless_exp(x[i]);
 }
 
-const VectorKernels kPortable{"portable",        advance_granule_classes, any_row_left_its_group, relabel,
-                              advance_purkinje_cells, advance_dcn_cells,     exp_values};
+const VectorKernels kPortable{"portable",
+                              advance_granule_classes,
+                              any_row_left_its_group,
+                              relabel,
+                              transmit_parallel_fibre,
+                              advance_purkinje_cells,
+                              advance_dcn_cells,
+                              exp_values};
 
 }  // namespace
 

@@ -140,6 +140,21 @@ PURKINJE_AVX512 void relabel(std::size_t n, std::uint32_t* cells, const std::uin
   }
 }
 
+PURKINJE_AVX512 void transmit_parallel_fibre(std::size_t n, float* w, double* g, float ltp, float w_max,
+                                             bool learning) noexcept {
+  const __m512 add = _mm512_set1_ps(ltp), top = _mm512_set1_ps(w_max);
+  for (std::size_t i = 0; i < n; i += 16) {
+    const __mmask16 m = tail_mask16(n - i);
+    const __m512 row = _mm512_maskz_loadu_ps(m, w + i);
+    const auto low = static_cast<__mmask8>(m), high = static_cast<__mmask8>(m >> 8);
+    const __m512d w_low = _mm512_cvtps_pd(_mm512_castps512_ps256(row));
+    const __m512d w_high = _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(row), 1)));
+    _mm512_mask_storeu_pd(g + i, low, _mm512_add_pd(_mm512_maskz_loadu_pd(low, g + i), w_low));
+    _mm512_mask_storeu_pd(g + i + 8, high, _mm512_add_pd(_mm512_maskz_loadu_pd(high, g + i + 8), w_high));
+    if (learning) _mm512_mask_storeu_ps(w + i, m, _mm512_min_ps(_mm512_add_ps(row, add), top));
+  }
+}
+
 // exp(x) = 2^k 2^(j/16) e^r: x 16/ln2 rounds to n = 16 k + j, r = x - n ln2/16 (Cody-Waite,
 // |r| <= ln2/32), 2^(j/16) from a 16-entry table held in two registers (a permute, no
 // gather), e^r - 1 by Taylor to r^7 (remainder < 2e-18), the table value times (1 + that) in
@@ -264,8 +279,14 @@ PURKINJE_AVX512 void exp_values(std::size_t n, const double* x, double* y) noexc
   }
 }
 
-const VectorKernels kAvx512{"avx512",        advance_granule_classes, any_row_left_its_group, relabel,
-                            advance_purkinje_cells, advance_dcn_cells,   exp_values};
+const VectorKernels kAvx512{"avx512",
+                            advance_granule_classes,
+                            any_row_left_its_group,
+                            relabel,
+                            transmit_parallel_fibre,
+                            advance_purkinje_cells,
+                            advance_dcn_cells,
+                            exp_values};
 
 }  // namespace
 

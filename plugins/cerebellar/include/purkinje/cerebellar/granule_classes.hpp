@@ -68,7 +68,9 @@ class GranuleClasses {
                   std::size_t& n_groups, std::uint32_t* first_row) noexcept;
   void next_group_stamp() noexcept;
   void rekey_movers(std::size_t j) noexcept;
-  void rekey(std::size_t j, std::uint32_t cell, std::uint32_t ab, std::uint32_t cd) noexcept;
+  std::uint32_t moved_to(std::size_t j, std::uint32_t c, std::uint32_t groups, std::size_t ab, std::size_t cd) noexcept;
+  void retarget(std::size_t j, std::uint32_t c, std::uint32_t groups, std::size_t ab, std::size_t cd) noexcept;
+  void settle(std::uint32_t c) noexcept;
   void next_table_stamp() noexcept;
   KeySlot& find_slot(std::uint64_t state, std::uint64_t groups) noexcept;
   void insert_slot(KeySlot& slot, std::uint64_t state, std::uint64_t groups, std::uint32_t cls) noexcept;
@@ -125,10 +127,10 @@ class GranuleClasses {
   std::vector<std::int32_t> refractory_;
   std::vector<std::uint32_t> rep_ab_, rep_cd_, count_;
   std::vector<std::uint32_t> cls_;
-  // Re-keying: per old class, the new class its cells of one (row, column group) went to.
+  // Re-keying: per old class, the class its cells of one pair of new groups (row group << 16
+  // | column group; fewer than 2^16 pairs a side) go to, and how many went, not yet counted.
   struct Moved {
-    std::uint64_t groups = 0;
-    std::uint32_t cls = 0, stamp = 0;
+    std::uint32_t groups = 0, cls = 0, stamp = 0, cells = 0;
   };
   std::vector<Moved> moved_;
   std::uint32_t pass_ = 0;

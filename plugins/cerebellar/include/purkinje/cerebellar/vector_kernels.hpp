@@ -36,6 +36,10 @@ struct VectorKernels {
   // cells[k] = to[cells[k] - first] for k < n (every cells[k] - first < slots).
   void (*relabel)(std::size_t n, std::uint32_t* cells, const std::uint32_t* to, std::uint32_t first,
                   std::size_t slots) noexcept = nullptr;
+  // A PF spike on the n PCs: each takes the weight it finds (g[i] += w[i]), then, when
+  // `learning`, the weight is potentiated (w[i] = min(w[i] + ltp, w_max)).
+  void (*transmit_parallel_fibre)(std::size_t n, float* w, double* g, float ltp, float w_max,
+                                  bool learning) noexcept = nullptr;
   // LifStepper::advance for n Purkinje cells (AMPA only; refractory substeps held as whole
   // doubles); writes the indices of the cells that fired to `fired` (ascending) and returns
   // their number. `scratch`: n doubles.
