@@ -40,6 +40,26 @@ TEST(VectorKernels, ExpOfEachSetIsWithinTwoUlpOfStdExp) {
   }
 }
 
+// Fibre means of 0-0.2 nS and membrane factors just below 1, for 6, 10 (the paper) and 20
+// fields per variable (past the 16 one AVX-512 store holds).
+TEST(VectorKernels, PairTablesOfEachSetAreThePortableOnesBitForBit) {
+  for (std::size_t m : {6u, 10u, 20u}) {
+    Xoshiro256 rng(m);
+    std::vector<double> mean(4 * m), factor(4 * m);
+    for (std::size_t k = 0; k < 4 * m; ++k) {
+      mean[k] = rng.uniform() < 0.3 ? 0.0 : between(rng, 0.0, 0.2);
+      factor[k] = mean[k] == 0.0 ? 1.0 : between(rng, 0.9, 1.0);
+    }
+    const double leak = 0.78;
+    std::vector<float> ref(4 * m * m, -1.0f), got(4 * m * m, -1.0f);
+    const std::size_t mm = m * m;
+    portable_kernels().tabulate_pairs(m, leak, mean.data(), factor.data(), &ref[0], &ref[mm], &ref[2 * mm], &ref[3 * mm]);
+    best_kernels().tabulate_pairs(m, leak, mean.data(), factor.data(), &got[0], &got[mm], &got[2 * mm], &got[3 * mm]);
+    EXPECT_EQ(got, ref) << m << " fields";
+    EXPECT_EQ(ref[mm + 1], static_cast<float>(leak * factor[0] * factor[m + 1]));  // f_ab of (a0, b1)
+  }
+}
+
 // A joint's pair tables and 1,003 classes (a tail past 16) in the states the network holds:
 // conductances of 0-4 active fibres of 0.18 nS, potentials around the -65..-40 mV span,
 // refractory counts 0-2. 100 pairs (the paper's 10 fields: tables in registers) and 400

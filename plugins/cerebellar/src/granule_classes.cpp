@@ -22,25 +22,6 @@ std::uint64_t pair_key(float g, float f) noexcept {
   return (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(g)) << 32) | std::bit_cast<std::uint32_t>(f);
 }
 
-// The M x M pair values of one joint from its per-fibre means and factors (AMPA mean, exp
-// factor), in the reference's expressions: adds and multiplies only, so the vector clones
-// (AVX-512, AVX2, baseline; x86-64) give the same bits as the scalar loop.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_THREAD__)  // TSan cannot run ifunc resolvers
-__attribute__((target_clones("avx512f", "avx2", "default")))
-#endif
-void tabulate_joint(std::size_t M, double leak, const double* __restrict mean, const double* __restrict factor,
-                    float* __restrict g_ab, float* __restrict f_ab, float* __restrict g_cd,
-                    float* __restrict f_cd) noexcept {
-  for (std::size_t x = 0; x < M; ++x)
-    for (std::size_t y = 0; y < M; ++y) {
-      const std::size_t k = x * M + y;
-      g_ab[k] = static_cast<float>(mean[x] + mean[M + y]);
-      f_ab[k] = static_cast<float>(leak * factor[x] * factor[M + y]);
-      g_cd[k] = static_cast<float>(mean[2 * M + x] + mean[3 * M + y]);
-      f_cd[k] = static_cast<float>(factor[2 * M + x] * factor[3 * M + y]);
-    }
-}
-
 std::size_t slot_hash(std::uint64_t a, std::uint64_t b) noexcept {
   std::uint64_t h = a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull) * 0xC2B2AE3D27D4EB4Full;
   return static_cast<std::size_t>(h ^ (h >> 29));
@@ -180,7 +161,7 @@ void GranuleClasses::tabulate_pairs(std::size_t j) noexcept {
   }
   for (std::size_t m = 0; m < 4 * M; ++m) factor[m] = x[m] > -0x1p-54 ? 1.0 : std::exp(x[m]);
   const std::size_t base = j * mm_;
-  tabulate_joint(M, leak_, mean, factor, &g_ab_[base], &f_ab_[base], &g_cd_[base], &f_cd_[base]);
+  kernels_.tabulate_pairs(M, leak_, mean, factor, &g_ab_[base], &f_ab_[base], &g_cd_[base], &f_cd_[base]);
 }
 
 bool GranuleClasses::group_side(bool regroup, const float* g, const float* f, std::uint32_t* group,

@@ -21,6 +21,21 @@ namespace {
 #define PURKINJE_SIMD_CLONES
 #endif
 
+// No multiply feeds an add, so every clone gives the scalar loop's bits.
+PURKINJE_SIMD_CLONES void tabulate_pairs(std::size_t M, double leak, const double* __restrict mean,
+                                         const double* __restrict factor, float* __restrict g_ab,
+                                         float* __restrict f_ab, float* __restrict g_cd,
+                                         float* __restrict f_cd) noexcept {
+  for (std::size_t x = 0; x < M; ++x)
+    for (std::size_t y = 0; y < M; ++y) {
+      const std::size_t k = x * M + y;
+      g_ab[k] = static_cast<float>(mean[x] + mean[M + y]);
+      f_ab[k] = static_cast<float>(leak * factor[x] * factor[M + y]);
+      g_cd[k] = static_cast<float>(mean[2 * M + x] + mean[3 * M + y]);
+      f_cd[k] = static_cast<float>(factor[2 * M + x] * factor[3 * M + y]);
+    }
+}
+
 // The reference's cell update (CerebellarNetwork::integrate_granule), once per class.
 std::size_t advance_granule_classes(const GranuleStep& p, std::size_t n, float* v, std::int32_t* r,
                                     const std::uint32_t* ab, const std::uint32_t* cd, std::uint32_t* fired) noexcept {
@@ -175,6 +190,7 @@ void exp_values(std::size_t n, const double* x, double* y) noexcept {
 }
 
 const VectorKernels kPortable{"portable",
+                              tabulate_pairs,
                               advance_granule_classes,
                               any_row_left_its_group,
                               relabel,

@@ -59,6 +59,39 @@ PURKINJE_AVX512 inline __m512 look_up_ps(const Table128& t, __m512i index) noexc
   return _mm512_castsi512_ps(look_up(t, index));
 }
 
+// Two halves of 8 floats into one register of 16.
+PURKINJE_AVX512 inline __m512 join(__m256 low, __m256 high) noexcept {
+  return _mm512_castpd_ps(_mm512_insertf64x4(_mm512_castps_pd(_mm512_castps256_ps512(low)), _mm256_castps_pd(high), 1));
+}
+
+// Up to 16 fields per variable: a row of pair values (one x, every y) is one store.
+PURKINJE_AVX512 void tabulate_pairs(std::size_t M, double leak, const double* mean, const double* factor, float* g_ab,
+                                    float* f_ab, float* g_cd, float* f_cd) noexcept {
+  if (M > 16) {
+    portable_kernels().tabulate_pairs(M, leak, mean, factor, g_ab, f_ab, g_cd, f_cd);
+    return;
+  }
+  const __mmask8 low = tail_mask8(M), high = M > 8 ? tail_mask8(M - 8) : static_cast<__mmask8>(0);
+  const __mmask16 row = tail_mask16(M);
+  // The y operands (fibres b and d), in two halves of 8.
+  const __m512d mean_b0 = _mm512_maskz_loadu_pd(low, mean + M), mean_b1 = _mm512_maskz_loadu_pd(high, mean + M + 8);
+  const __m512d factor_b0 = _mm512_maskz_loadu_pd(low, factor + M);
+  const __m512d factor_b1 = _mm512_maskz_loadu_pd(high, factor + M + 8);
+  const __m512d mean_d0 = _mm512_maskz_loadu_pd(low, mean + 3 * M);
+  const __m512d mean_d1 = _mm512_maskz_loadu_pd(high, mean + 3 * M + 8);
+  const __m512d factor_d0 = _mm512_maskz_loadu_pd(low, factor + 3 * M);
+  const __m512d factor_d1 = _mm512_maskz_loadu_pd(high, factor + 3 * M + 8);
+  for (std::size_t x = 0; x < M; ++x) {
+    const __m512d a = _mm512_set1_pd(mean[x]), leak_a = _mm512_set1_pd(leak * factor[x]);
+    const __m512d c = _mm512_set1_pd(mean[2 * M + x]), factor_c = _mm512_set1_pd(factor[2 * M + x]);
+    const std::size_t k = x * M;
+    _mm512_mask_storeu_ps(g_ab + k, row, join(_mm512_cvtpd_ps(_mm512_add_pd(a, mean_b0)), _mm512_cvtpd_ps(_mm512_add_pd(a, mean_b1))));
+    _mm512_mask_storeu_ps(f_ab + k, row, join(_mm512_cvtpd_ps(_mm512_mul_pd(leak_a, factor_b0)), _mm512_cvtpd_ps(_mm512_mul_pd(leak_a, factor_b1))));
+    _mm512_mask_storeu_ps(g_cd + k, row, join(_mm512_cvtpd_ps(_mm512_add_pd(c, mean_d0)), _mm512_cvtpd_ps(_mm512_add_pd(c, mean_d1))));
+    _mm512_mask_storeu_ps(f_cd + k, row, join(_mm512_cvtpd_ps(_mm512_mul_pd(factor_c, factor_d0)), _mm512_cvtpd_ps(_mm512_mul_pd(factor_c, factor_d1))));
+  }
+}
+
 PURKINJE_AVX512 std::size_t advance_granule_classes(const GranuleStep& p, std::size_t n, float* v, std::int32_t* r,
                                                     const std::uint32_t* ab, const std::uint32_t* cd,
                                                     std::uint32_t* fired) noexcept {
@@ -280,6 +313,7 @@ PURKINJE_AVX512 void exp_values(std::size_t n, const double* x, double* y) noexc
 }
 
 const VectorKernels kAvx512{"avx512",
+                            tabulate_pairs,
                             advance_granule_classes,
                             any_row_left_its_group,
                             relabel,

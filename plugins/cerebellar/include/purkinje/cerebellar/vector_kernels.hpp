@@ -23,6 +23,10 @@ struct GranuleStep {
 
 struct VectorKernels {
   const char* name = "portable";
+  // The m x m pair values of one joint (granule_classes.hpp) from its 4 m fibres' substep
+  // means and membrane factors, in the reference's expressions (adds and multiplies only).
+  void (*tabulate_pairs)(std::size_t m, double leak, const double* mean, const double* factor, float* g_ab,
+                         float* f_ab, float* g_cd, float* f_cd) noexcept = nullptr;
   // Advances classes [0, n) (potential v, refractory substeps r, pair indices ab and cd
   // into the tables); writes the indices of those at or above threshold to `fired`
   // (ascending) and returns their number. Their reset is the caller's.
