@@ -57,6 +57,7 @@ GranuleClasses::GranuleClasses(const NetworkShape& shape, const LifStepper& gran
   cand_.assign(mm_ * kCandidates, Candidate{});
   cand_len_.assign(mm_, 0);
   stay_.assign(mm_, 0);
+  moved_cols_.assign(mm_, 0);
 
   // Before a re-keying pass a joint uses at most 2 live + kMinSlotLimit slots (past that it
   // is compacted), live <= cells; the pass adds at most one class per cell it moves.
@@ -159,9 +160,18 @@ void GranuleClasses::tabulate_pairs(std::size_t j) noexcept {
     x[m] = -dt * mean[m] / p.c_pf;
     h[m] *= granule_.ampa.decay;
   }
-  for (std::size_t m = 0; m < 4 * M; ++m) factor[m] = x[m] > -0x1p-54 ? 1.0 : std::exp(x[m]);
+  for (std::size_t m = 0; m < 4 * M; ++m) factor[m] = x[m] > -0x1p-54 ? 1.0 : remembered_exp(x[m]);
   const std::size_t base = j * mm_;
   kernels_.tabulate_pairs(M, leak_, mean, factor, &g_ab_[base], &f_ab_[base], &g_cd_[base], &f_cd_[base]);
+}
+
+// std::exp(x), remembered: a fibre's trace takes the same values every cycle of its firing
+// and each time it falls silent from it, so nearly every x has been seen.
+double GranuleClasses::remembered_exp(double x) noexcept {
+  const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
+  ExpMemo& e = exp_memo_[(bits * 0x9E3779B97F4A7C15ull) >> (64 - kExpMemoBits)];
+  if (e.x_bits != bits) e = {bits, std::exp(x)};
+  return e.value;
 }
 
 bool GranuleClasses::group_side(bool regroup, const float* g, const float* f, std::uint32_t* group,
@@ -279,14 +289,19 @@ void GranuleClasses::rekey_movers(std::size_t j) noexcept {
     for (std::size_t cd = 0; cd < mm_; ++cd) row[cd] = moved_to(j, row[cd], row_group | cols[cd], ab, cd);
     moved_cells += mm_;
   }
-  for (std::size_t cd = 0; cd < mm_; ++cd) {
-    if (!col_moves[cd]) continue;
-    for (std::size_t ab = 0; ab < mm_; ++ab)
-      if (!row_moves[ab]) {
-        std::uint32_t& cell = cells[ab * mm_ + cd];
-        cell = moved_to(j, cell, rows[ab] << 16 | cols[cd], ab, cd);
-        ++moved_cells;
-      }
+  // Moved columns row by row: a row's cells share cache lines, a column's do not.
+  std::size_t n_cols = 0;
+  for (std::size_t cd = 0; cd < mm_; ++cd)
+    if (col_moves[cd]) moved_cols_[n_cols++] = static_cast<std::uint32_t>(cd);
+  for (std::size_t ab = 0; ab < mm_ && n_cols != 0; ++ab) {
+    if (row_moves[ab]) continue;
+    std::uint32_t* const row = cells + ab * mm_;
+    const std::uint32_t row_group = rows[ab] << 16;
+    for (std::size_t k = 0; k < n_cols; ++k) {
+      const std::uint32_t cd = moved_cols_[k];
+      row[cd] = moved_to(j, row[cd], row_group | cols[cd], ab, cd);
+    }
+    moved_cells += n_cols;
   }
   rekeyed_ += moved_cells;
   // The moves counted, and the emptied slots reused from the next pass on (this one's
