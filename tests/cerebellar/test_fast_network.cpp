@@ -138,14 +138,15 @@ TEST(FastNetwork, SameSpikeTrainsAsTheReferenceForTenSecondsOfCircleInput) {
 
 // The same with the portable loops, which a CPU without AVX-512 (and aarch64) runs.
 TEST(FastNetwork, SameSpikeTrainsAsTheReferenceWithThePortableKernels) {
+  if (&best_kernels() == &portable_kernels()) GTEST_SKIP() << "the test above ran the portable kernels";
   expect_same_spike_trains(NetworkShape{6, 6, 10}, 5000, portable_kernels());
 }
 
-// Random fibre input first (hundreds of classes a joint), then the circle's: the classes
-// merge and the joints' slots are compacted, with either kernels.
+// Random fibre input first (every cell its own class), then the circle's: the classes merge
+// and the joints' slots are compacted, with each set of kernels.
 TEST(FastNetwork, SameSpikeTrainsAsTheReferenceWhenRandomInputGivesWayToTheCircle) {
-  for (const VectorKernels* kernels : {&best_kernels(), &portable_kernels()})
-    expect_same_spike_trains(NetworkShape{6, 6, 10}, 2000, *kernels, 400);
+  expect_same_spike_trains(NetworkShape{6, 6, 10}, 2000, best_kernels(), 400);
+  if (&best_kernels() != &portable_kernels()) expect_same_spike_trains(NetworkShape{6, 6, 10}, 2000, portable_kernels(), 400);
 }
 
 // The paper's sizes (10 fields per variable, 60,000 GC, 600 PC): the grouping of 100 pairs
