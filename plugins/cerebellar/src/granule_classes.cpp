@@ -415,8 +415,8 @@ void GranuleClasses::merge_equal_classes(std::size_t j) noexcept {
     ++merged;
   }
   if (merged != 0) ++merges_;
-  if (merged > kFewMerged) {
-    relabel(j, slots_[j]);
+  if (merged > kFewMerged) {  // the cells are renamed anyway: the free slots go too
+    close_up(j);
     return;
   }
   // A few: one branch-free (vectorised) pass over the joint's cells each.
@@ -427,12 +427,22 @@ void GranuleClasses::merge_equal_classes(std::size_t j) noexcept {
   }
 }
 
-// The live classes close up in their order, and the free slots go.
 void GranuleClasses::compact(std::size_t j) noexcept {
+  const auto first_slot = static_cast<std::uint32_t>(j * slot_capacity_);
+  for (std::uint32_t c = first_slot; c < first_slot + slots_[j]; ++c) new_slot_[c] = c;
+  close_up(j);
+}
+
+// The live classes close up in their order and the free slots go; a class merged into an
+// earlier one (new_slot_) follows it.
+void GranuleClasses::close_up(std::size_t j) noexcept {
   const auto first_slot = static_cast<std::uint32_t>(j * slot_capacity_);
   std::uint32_t kept = first_slot;
   for (std::uint32_t c = first_slot; c < first_slot + slots_[j]; ++c) {
-    if (count_[c] == 0) continue;
+    if (count_[c] == 0) {
+      if (new_slot_[c] != c) new_slot_[c] = new_slot_[new_slot_[c]];  // its class, already placed
+      continue;
+    }
     new_slot_[c] = kept;  // kept <= c: its old content was read before
     is_free_[kept] = 0;
     v_mv_[kept] = v_mv_[c];
@@ -443,9 +453,9 @@ void GranuleClasses::compact(std::size_t j) noexcept {
     ++kept;
   }
   relabel(j, slots_[j]);
-  ++compactions_;
   slots_[j] = kept - first_slot;
   free_count_[j] = 0;
+  ++compactions_;
 }
 
 // Every cell of joint j to new_slot_ of its class (one of the joint's first `slots`).

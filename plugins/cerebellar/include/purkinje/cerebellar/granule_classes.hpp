@@ -49,7 +49,8 @@ class GranuleClasses {
   float potential_mv(std::uint32_t gc) const noexcept { return v_mv_[cls_[gc]]; }
   int refractory_left(std::uint32_t gc) const noexcept { return refractory_[cls_[gc]]; }
   // Live classes now; since construction, cells re-keyed (work done on input changes),
-  // merging passes that merged classes and compactions of a joint's slots.
+  // merging passes that merged classes and compactions of a joint's slots (the free ones
+  // gone, which a merging pass renaming every cell also does).
   std::size_t class_count() const noexcept;
   std::uint64_t rekeyed_cells() const noexcept { return rekeyed_; }
   std::uint64_t merges() const noexcept { return merges_; }
@@ -80,6 +81,7 @@ class GranuleClasses {
   void release(std::size_t j, std::uint32_t c) noexcept;
   void merge_equal_classes(std::size_t j) noexcept;
   void compact(std::size_t j) noexcept;
+  void close_up(std::size_t j) noexcept;
   void relabel(std::size_t j, std::size_t slots) noexcept;
   std::uint32_t new_class(std::size_t j, float v, std::int32_t r, std::uint32_t ab, std::uint32_t cd) noexcept;
   void update_classes(std::size_t j) noexcept;
