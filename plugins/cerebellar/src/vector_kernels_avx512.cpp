@@ -160,7 +160,7 @@ PURKINJE_AVX512 bool any_row_left_its_group(std::size_t n, const float* g, const
 
 PURKINJE_AVX512 void relabel(std::size_t n, std::uint32_t* cells, const std::uint32_t* to, std::uint32_t first,
                              std::size_t slots) noexcept {
-  if (slots > kTableEntries) {
+  if (slots > kTableEntries) {  // gathers are no faster than this here
     for (std::size_t k = 0; k < n; ++k) cells[k] = to[cells[k] - first];
     return;
   }
@@ -170,21 +170,6 @@ PURKINJE_AVX512 void relabel(std::size_t n, std::uint32_t* cells, const std::uin
     const __mmask16 m = tail_mask16(n - k);
     const __m512i local = _mm512_sub_epi32(_mm512_maskz_loadu_epi32(m, cells + k), base);
     _mm512_mask_storeu_epi32(cells + k, m, look_up(t, local));
-  }
-}
-
-PURKINJE_AVX512 void transmit_parallel_fibre(std::size_t n, float* w, double* g, float ltp, float w_max,
-                                             bool learning) noexcept {
-  const __m512 add = _mm512_set1_ps(ltp), top = _mm512_set1_ps(w_max);
-  for (std::size_t i = 0; i < n; i += 16) {
-    const __mmask16 m = tail_mask16(n - i);
-    const __m512 row = _mm512_maskz_loadu_ps(m, w + i);
-    const auto low = static_cast<__mmask8>(m), high = static_cast<__mmask8>(m >> 8);
-    const __m512d w_low = _mm512_cvtps_pd(_mm512_castps512_ps256(row));
-    const __m512d w_high = _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(row), 1)));
-    _mm512_mask_storeu_pd(g + i, low, _mm512_add_pd(_mm512_maskz_loadu_pd(low, g + i), w_low));
-    _mm512_mask_storeu_pd(g + i + 8, high, _mm512_add_pd(_mm512_maskz_loadu_pd(high, g + i + 8), w_high));
-    if (learning) _mm512_mask_storeu_ps(w + i, m, _mm512_min_ps(_mm512_add_ps(row, add), top));
   }
 }
 
@@ -312,18 +297,23 @@ PURKINJE_AVX512 void exp_values(std::size_t n, const double* x, double* y) noexc
   }
 }
 
-const VectorKernels kAvx512{"avx512",
-                            tabulate_pairs,
-                            advance_granule_classes,
-                            any_row_left_its_group,
-                            relabel,
-                            transmit_parallel_fibre,
-                            advance_purkinje_cells,
-                            advance_dcn_cells,
-                            exp_values};
-
 }  // namespace
 
-const VectorKernels& avx512_kernels() noexcept { return kAvx512; }
+// The portable set with the loops AVX-512 does better (PF transmission GCC vectorises well).
+const VectorKernels& avx512_kernels() noexcept {
+  static const VectorKernels kernels = [] {
+    VectorKernels k = portable_kernels();
+    k.name = "avx512";
+    k.tabulate_pairs = tabulate_pairs;
+    k.advance_granule_classes = advance_granule_classes;
+    k.any_row_left_its_group = any_row_left_its_group;
+    k.relabel = relabel;
+    k.advance_purkinje_cells = advance_purkinje_cells;
+    k.advance_dcn_cells = advance_dcn_cells;
+    k.exp = exp_values;
+    return k;
+  }();
+  return kernels;
+}
 
 }  // namespace purkinje::cerebellar
