@@ -184,6 +184,47 @@ TEST(VectorKernels, ParallelFibreTransmissionOfEachSetIsThePortableOneBitForBit)
   }
 }
 
+// LTD on 40 rows of 600 synapses: 7, 23 (a step's usual), 32 and 45 spiking PCs spread over
+// the row, and 100 in one range (a micro-complex's burst); chains of 1-12 arrivals, some
+// strong enough to clip at w_min. Each set against the reference's loop, bit for bit.
+TEST(VectorKernels, LtdOfEachSetIsTheReferencesLoopBitForBit) {
+  const std::size_t stride = 600, n_rows = 40;
+  for (std::size_t n : {7u, 23u, 32u, 45u, 100u}) {
+    Xoshiro256 rng(n);
+    std::vector<std::uint32_t> pcs;
+    if (n == 100) {
+      for (std::uint32_t i = 0; i < n; ++i) pcs.push_back(200 + i);
+    } else {
+      for (std::uint32_t i = 0; i < stride && pcs.size() < n; ++i)
+        if (rng.uniform() < 1.3 * static_cast<double>(n) / stride) pcs.push_back(i);
+    }
+    ASSERT_EQ(pcs.size(), n);
+    std::vector<LtdRow> rows(n_rows);
+    std::vector<float> dws, w(stride * 100), scratch(512);
+    for (std::size_t r = 0; r < n_rows; ++r) {
+      rows[r] = {static_cast<std::uint32_t>(2 * r + 1), static_cast<std::uint32_t>(dws.size()),
+                 static_cast<std::uint32_t>(1 + rng.next() % 12)};
+      for (std::uint32_t a = 0; a < rows[r].n_dws; ++a)
+        dws.push_back(-static_cast<float>(r % 5 == 0 ? between(rng, 0.1, 0.5) : between(rng, 0.0, 0.002)));
+    }
+    for (float& x : w) x = static_cast<float>(between(rng, 0.0, 2.0));
+    std::vector<float> expected = w;
+    for (const LtdRow& r : rows)
+      for (std::uint32_t a = 0; a < r.n_dws; ++a)
+        for (std::uint32_t pc : pcs) {
+          float& x = expected[r.gc * stride + pc];
+          x = std::max(x + dws[r.first_dw + a], 0.0f);
+        }
+    for (const VectorKernels* kernels : {&portable_kernels(), &best_kernels()}) {
+      std::vector<float> got = w;
+      kernels->depress_rows(got.data(), stride, rows.data(), n_rows, pcs.data(), n, dws.data(), 0.0f, scratch.data(),
+                            scratch.size());
+      EXPECT_EQ(got, expected) << kernels->name << ", " << n << " PCs";
+    }
+    EXPECT_GT(std::count(expected.begin(), expected.end(), 0.0f), 0) << "some weights were clipped";
+  }
+}
+
 struct CellArrays {
   std::vector<double> v, ampa, nmda, gaba, refractory;
   explicit CellArrays(std::size_t n) : v(n), ampa(n), nmda(n), gaba(n), refractory(n) {}

@@ -10,7 +10,7 @@
 namespace purkinje::cerebellar {
 namespace {
 
-LtdHistory make_ltd(const NetworkShape& shape, const NetworkParams& params) {
+LtdHistory make_ltd(const NetworkShape& shape, const NetworkParams& params, const VectorKernels& kernels) {
   const auto& pl = params.plasticity;
   const double dt = params.substep_ms;
   const auto max_lag = static_cast<std::size_t>(std::floor(pl.ltd_window_ms / dt));
@@ -19,7 +19,7 @@ LtdHistory make_ltd(const NetworkShape& shape, const NetworkParams& params) {
   for (std::size_t lag = 0; lag <= max_lag; ++lag)
     kernel[lag] = pl.ltd_ns * ltd_kernel(-static_cast<double>(lag) * dt, pl.ltd_tau_ms, pl.ltd_dk_ms);
   return LtdHistory(pl.ltd_history_capacity, std::move(kernel), min_lag, shape.gc_count(), shape.pc_count(),
-                    static_cast<float>(params.weights.pf_pc_min_ns));
+                    static_cast<float>(params.weights.pf_pc_min_ns), kernels);
 }
 
 }  // namespace
@@ -53,7 +53,7 @@ FastCerebellarNetwork::FastCerebellarNetwork(const NetworkShape& shape, const Ne
   cf_line_ = SpikeDelayLine(delay, n_pc);
   pf_line_ = SpikeDelayLine(delay, n_gc);
   pc_line_ = SpikeDelayLine(delay, n_pc);
-  ltd_ = make_ltd(shape, params);
+  ltd_ = make_ltd(shape, params, kernels);
 
   dcn_spikes_.assign(n_pc, 0);
   gc_spikes_.assign(n_gc * substeps_per_step_, GcSpike{0, 0});

@@ -6,22 +6,6 @@
 namespace purkinje::cerebellar {
 namespace {
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_THREAD__)  // TSan cannot run ifunc resolvers
-#define PURKINJE_LTD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define PURKINJE_LTD_CLONES
-#endif
-
-// A cell's arrivals in order on one row's synapses of the spiking PCs, each as the
-// reference's w = max(w + dw, w_min), all synapses in one vector operation.
-PURKINJE_LTD_CLONES void depress_synapses(float* __restrict w, std::size_t lanes, const float* __restrict dws,
-                                          std::size_t n_dws, float w_min) noexcept {
-  for (std::size_t a = 0; a < n_dws; ++a) {
-    const float dw = dws[a];
-    for (std::size_t k = 0; k < lanes; ++k) w[k] = std::max(w[k] + dw, w_min);
-  }
-}
-
 // The same for PCs that spiked more than once in the substep: the reference applies each
 // arrival's update once per repetition.
 void depress_repeated(float* row, const std::uint32_t* pcs, const std::uint32_t* repeats, std::size_t n,
@@ -34,17 +18,14 @@ void depress_repeated(float* row, const std::uint32_t* pcs, const std::uint32_t*
   }
 }
 
-constexpr std::size_t kLanes = 16;  // the widest vector (AVX-512) in floats
-// Synapses gathered at once (16 rows of a typical spike's ~23 PCs): their loads are
-// independent, so their cache misses overlap, and the lines they bring stay in L1 until
-// the updated synapses are stored back.
-constexpr std::size_t kGatheredSynapses = 512;
+// The scratch the kernels gather rows' synapses into (see depress_rows).
+constexpr std::size_t kGatheredSynapses = 512, kLanes = 16;
 
 }  // namespace
 
 LtdHistory::LtdHistory(std::size_t capacity, std::vector<double> kernel, std::size_t min_lag, std::size_t gcs,
-                       std::size_t pcs, float w_min)
-    : ring_(capacity, Arrival{0, 0, 0, -1, kNever}), last_(gcs, -1), min_lag_(min_lag),
+                       std::size_t pcs, float w_min, const VectorKernels& kernels)
+    : kernels_(kernels), ring_(capacity, Arrival{0, 0, 0, -1, kNever}), last_(gcs, -1), min_lag_(min_lag),
       max_lag_(kernel.size() - 1), pcs_(pcs), w_min_(w_min), spike_pcs_(pcs, 0), repeats_(pcs, 0),
       cells_(capacity), dws_(capacity, 0.0f),
       synapses_(std::max(kGatheredSynapses, (pcs + kLanes - 1) / kLanes * kLanes), 0.0f) {
@@ -89,36 +70,13 @@ std::size_t LtdHistory::sort_pcs(std::span<const std::uint32_t> pcs) noexcept {
 void LtdHistory::depress(std::int64_t s, std::span<const std::uint32_t> pcs, float* weights) noexcept {
   if (pcs.empty()) return;
   const std::size_t n = sort_pcs(pcs), n_cells = collect_arrivals(s);
-  const std::uint32_t* const spike_pcs = spike_pcs_.data();
-  const float* const dws = dws_.data();
-  const float w_min = w_min_;
-  const auto row_of = [&](const Cell& c) { return weights + static_cast<std::size_t>(c.gc) * pcs_; };
   if (max_repeats_ > 1) {
     for (std::size_t c = 0; c < n_cells; ++c)
-      depress_repeated(row_of(cells_[c]), spike_pcs, repeats_.data(), n, dws + cells_[c].first_dw, cells_[c].n_dws,
-                       w_min);
-  } else if (spike_pcs[n - 1] - spike_pcs[0] + 1 == n) {  // a burst in whole micro-complexes: in place
-    for (std::size_t c = 0; c < n_cells; ++c)
-      depress_synapses(row_of(cells_[c]) + spike_pcs[0], n, dws + cells_[c].first_dw, cells_[c].n_dws, w_min);
+      depress_repeated(weights + static_cast<std::size_t>(cells_[c].gc) * pcs_, spike_pcs_.data(), repeats_.data(), n,
+                       dws_.data() + cells_[c].first_dw, cells_[c].n_dws, w_min_);
   } else {
-    // Padded to whole vectors: the spare lanes are computed and never stored.
-    const std::size_t lanes = (n + kLanes - 1) / kLanes * kLanes, batch = synapses_.size() / lanes;
-    float* const w = synapses_.data();
-    for (std::size_t c0 = 0; c0 < n_cells; c0 += batch) {
-      const std::size_t c1 = std::min(n_cells, c0 + batch);
-      for (std::size_t c = c0; c < c1; ++c) {
-        const float* row = row_of(cells_[c]);
-        float* to = w + (c - c0) * lanes;
-        for (std::size_t k = 0; k < n; ++k) to[k] = row[spike_pcs[k]];
-      }
-      for (std::size_t c = c0; c < c1; ++c)
-        depress_synapses(w + (c - c0) * lanes, lanes, dws + cells_[c].first_dw, cells_[c].n_dws, w_min);
-      for (std::size_t c = c0; c < c1; ++c) {
-        float* row = row_of(cells_[c]);
-        const float* from = w + (c - c0) * lanes;
-        for (std::size_t k = 0; k < n; ++k) row[spike_pcs[k]] = from[k];
-      }
-    }
+    kernels_.depress_rows(weights, pcs_, cells_.data(), n_cells, spike_pcs_.data(), n, dws_.data(), w_min_,
+                          synapses_.data(), synapses_.size());
   }
   std::uint64_t arrivals = 0;
   for (std::size_t c = 0; c < n_cells; ++c) arrivals += cells_[c].n_dws;
@@ -145,7 +103,7 @@ std::size_t LtdHistory::collect_arrivals(std::int64_t s) noexcept {
     // The cell's newest arrival in the window (its next one, if any, is too recent): its
     // older ones follow by their links.
     if (lag < min_lag || newest.next_substep <= s - static_cast<std::int64_t>(min_lag)) continue;
-    Cell& cell = cells_[n_cells++];
+    LtdRow& cell = cells_[n_cells++];
     cell = {newest.gc, static_cast<std::uint32_t>(n_dws), 0};
     for (const Arrival* pf = &newest;;) {
       dws[n_dws++] = kernel[static_cast<std::size_t>(s - pf->substep)];

@@ -80,6 +80,49 @@ PURKINJE_SIMD_CLONES void transmit_parallel_fibre(std::size_t n, float* __restri
   }
 }
 
+// A cell's arrivals in order on one row's synapses of the spiking PCs, each as the
+// reference's w = max(w + dw, w_min), all synapses in one vector operation.
+PURKINJE_SIMD_CLONES void depress_synapses(float* __restrict w, std::size_t lanes, const float* __restrict dws,
+                                           std::size_t n_dws, float w_min) noexcept {
+  for (std::size_t a = 0; a < n_dws; ++a) {
+    const float dw = dws[a];
+    for (std::size_t k = 0; k < lanes; ++k) w[k] = std::max(w[k] + dw, w_min);
+  }
+}
+
+constexpr std::size_t kLanes = 16;  // the widest vector (AVX-512) in floats
+
+// PCs of whole micro-complexes (a burst: one range) are depressed where they lie; others are
+// gathered a batch of rows at a time (padded to whole vectors; the spare lanes are computed
+// and never stored): the gathers' loads are independent, so their cache misses overlap, and
+// the lines stay in L1 until the synapses are stored back.
+void depress_rows(float* weights, std::size_t row_stride, const LtdRow* rows, std::size_t n_rows,
+                  const std::uint32_t* pcs, std::size_t n, const float* dws, float w_min, float* scratch,
+                  std::size_t scratch_size) noexcept {
+  const auto row_of = [&](const LtdRow& r) { return weights + static_cast<std::size_t>(r.gc) * row_stride; };
+  if (pcs[n - 1] - pcs[0] + 1 == n) {
+    for (std::size_t c = 0; c < n_rows; ++c)
+      depress_synapses(row_of(rows[c]) + pcs[0], n, dws + rows[c].first_dw, rows[c].n_dws, w_min);
+    return;
+  }
+  const std::size_t lanes = (n + kLanes - 1) / kLanes * kLanes, batch = scratch_size / lanes;
+  for (std::size_t c0 = 0; c0 < n_rows; c0 += batch) {
+    const std::size_t c1 = std::min(n_rows, c0 + batch);
+    for (std::size_t c = c0; c < c1; ++c) {
+      const float* row = row_of(rows[c]);
+      float* to = scratch + (c - c0) * lanes;
+      for (std::size_t k = 0; k < n; ++k) to[k] = row[pcs[k]];
+    }
+    for (std::size_t c = c0; c < c1; ++c)
+      depress_synapses(scratch + (c - c0) * lanes, lanes, dws + rows[c].first_dw, rows[c].n_dws, w_min);
+    for (std::size_t c = c0; c < c1; ++c) {
+      float* row = row_of(rows[c]);
+      const float* from = scratch + (c - c0) * lanes;
+      for (std::size_t k = 0; k < n; ++k) row[pcs[k]] = from[k];
+    }
+  }
+}
+
 // A decaying conductance reaches subnormal numbers, whose arithmetic is ~100x slower, in
 // under a second without input; below 1e-200 nS it is zero for any potential we resolve.
 inline double flush_tiny(double g_ns) noexcept { return g_ns < 1e-200 ? 0.0 : g_ns; }
@@ -195,6 +238,7 @@ const VectorKernels kPortable{"portable",
                               any_row_left_its_group,
                               relabel,
                               transmit_parallel_fibre,
+                              depress_rows,
                               advance_purkinje_cells,
                               advance_dcn_cells,
                               exp_values};

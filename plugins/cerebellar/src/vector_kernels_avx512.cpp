@@ -173,6 +173,35 @@ PURKINJE_AVX512 void relabel(std::size_t n, std::uint32_t* cells, const std::uin
   }
 }
 
+// Up to 32 PCs spiking (the usual ~23 of a step) outside one range: a row's synapses of
+// them are gathered into two registers, take the cell's updates there and are scattered
+// back (distinct PCs: no two lanes store to one place). max(w_min, w + dw) is
+// std::max(w + dw, w_min) to the bit, signed zeros and NaN included.
+PURKINJE_AVX512 void depress_rows(float* weights, std::size_t row_stride, const LtdRow* rows, std::size_t n_rows,
+                                  const std::uint32_t* pcs, std::size_t n, const float* dws, float w_min,
+                                  float* scratch, std::size_t scratch_size) noexcept {
+  if (n > 32 || pcs[n - 1] - pcs[0] + 1 == n) {
+    portable_kernels().depress_rows(weights, row_stride, rows, n_rows, pcs, n, dws, w_min, scratch, scratch_size);
+    return;
+  }
+  const __mmask16 m0 = tail_mask16(n), m1 = n > 16 ? tail_mask16(n - 16) : static_cast<__mmask16>(0);
+  const __m512i i0 = _mm512_maskz_loadu_epi32(m0, pcs), i1 = _mm512_maskz_loadu_epi32(m1, pcs + 16);
+  const __m512 floor = _mm512_set1_ps(w_min);
+  for (std::size_t c = 0; c < n_rows; ++c) {
+    float* const row = weights + static_cast<std::size_t>(rows[c].gc) * row_stride;
+    __m512 w0 = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), m0, i0, row, 4);
+    __m512 w1 = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), m1, i1, row, 4);
+    const float* dw = dws + rows[c].first_dw;
+    for (std::uint32_t a = 0; a < rows[c].n_dws; ++a) {
+      const __m512 d = _mm512_set1_ps(dw[a]);
+      w0 = _mm512_max_ps(floor, _mm512_add_ps(w0, d));
+      w1 = _mm512_max_ps(floor, _mm512_add_ps(w1, d));
+    }
+    _mm512_mask_i32scatter_ps(row, m0, i0, w0, 4);
+    _mm512_mask_i32scatter_ps(row, m1, i1, w1, 4);
+  }
+}
+
 // exp(x) = 2^k 2^(j/16) e^r: x 16/ln2 rounds to n = 16 k + j, r = x - n ln2/16 (Cody-Waite,
 // |r| <= ln2/32), 2^(j/16) from a 16-entry table held in two registers (a permute, no
 // gather), e^r - 1 by Taylor to r^7 (remainder < 2e-18), the table value times (1 + that) in
@@ -308,6 +337,7 @@ const VectorKernels& avx512_kernels() noexcept {
     k.advance_granule_classes = advance_granule_classes;
     k.any_row_left_its_group = any_row_left_its_group;
     k.relabel = relabel;
+    k.depress_rows = depress_rows;
     k.advance_purkinje_cells = advance_purkinje_cells;
     k.advance_dcn_cells = advance_dcn_cells;
     k.exp = exp_values;

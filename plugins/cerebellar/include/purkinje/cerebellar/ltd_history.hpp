@@ -16,6 +16,8 @@
 #include <span>
 #include <vector>
 
+#include "purkinje/cerebellar/vector_kernels.hpp"
+
 namespace purkinje::cerebellar {
 
 struct LtdStats {
@@ -31,7 +33,7 @@ class LtdHistory {
   LtdHistory() = default;
   // Off-RT. `kernel`: beta k(-lag dt) by lag in substeps, lags [min_lag, kernel.size() - 1].
   LtdHistory(std::size_t capacity, std::vector<double> kernel, std::size_t min_lag, std::size_t gcs, std::size_t pcs,
-             float w_min);
+             float w_min, const VectorKernels& kernels = best_kernels());
 
   // RT: a PF of cell `gc` arrived at substep `s`.
   void record(std::uint32_t gc, std::int64_t s) noexcept;
@@ -55,14 +57,12 @@ class LtdHistory {
     std::int64_t next_substep;  // when the cell's next arrival came, kNever: not yet
   };
   static constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
-  struct Cell {
-    std::uint32_t gc, first_dw, n_dws;  // its arrivals' updates: dws_[first_dw, first_dw + n_dws)
-  };
   // The spike's PCs ascending, each once, with how often it spiked (the reference applies a
   // repeated PC's update once per repetition); the number of distinct PCs.
   std::size_t sort_pcs(std::span<const std::uint32_t> pcs) noexcept;
   std::size_t collect_arrivals(std::int64_t s) noexcept;
 
+  VectorKernels kernels_;
   std::vector<Arrival> ring_;
   std::int64_t recorded_ = 0;  // arrivals ever recorded; arrival a sits at a % capacity
   std::int64_t valid_from_ = 0;  // the first arrival since clear()
@@ -72,7 +72,7 @@ class LtdHistory {
   float w_min_ = 0.0f;
   std::vector<std::uint32_t> spike_pcs_, repeats_;
   std::uint32_t max_repeats_ = 1;
-  std::vector<Cell> cells_;  // the cells with arrivals in a spike's window (one per arrival at most)
+  std::vector<LtdRow> cells_;  // the cells with arrivals in a spike's window (one per arrival at most)
   std::vector<float> dws_;   // their arrivals' updates (one per arrival in the ring at most)
   std::vector<float> synapses_;  // rows' synapses of the spiking PCs, gathered
   std::uint64_t overflows_ = 0, step_updates_ = 0;

@@ -21,6 +21,12 @@ struct GranuleStep {
   float gl = 0, gl_el = 0, e_exc = 0, el = 0, vthr = 0;
 };
 
+// One cell's share of a CF spike's LTD (ltd_history.hpp): its row and the kernel values of
+// its arrivals in the window, newest first: dws[first_dw, first_dw + n_dws).
+struct LtdRow {
+  std::uint32_t gc = 0, first_dw = 0, n_dws = 0;
+};
+
 struct VectorKernels {
   const char* name = "portable";
   // The m x m pair values of one joint (granule_classes.hpp) from its 4 m fibres' substep
@@ -44,6 +50,12 @@ struct VectorKernels {
   // `learning`, the weight is potentiated (w[i] = min(w[i] + ltp, w_max)).
   void (*transmit_parallel_fibre)(std::size_t n, float* w, double* g, float ltp, float w_max,
                                   bool learning) noexcept = nullptr;
+  // LTD: each row takes its updates on its synapses of the n spiking PCs (ascending, each
+  // once), w = max(w + dw, w_min) in order, as the reference. `scratch`: 512 floats, or more
+  // for n past 512.
+  void (*depress_rows)(float* weights, std::size_t row_stride, const LtdRow* rows, std::size_t n_rows,
+                       const std::uint32_t* pcs, std::size_t n, const float* dws, float w_min,
+                       float* scratch, std::size_t scratch_size) noexcept = nullptr;
   // LifStepper::advance for n Purkinje cells (AMPA only; refractory substeps held as whole
   // doubles); writes the indices of the cells that fired to `fired` (ascending) and returns
   // their number. `scratch`: n doubles.
