@@ -160,18 +160,9 @@ void GranuleClasses::tabulate_pairs(std::size_t j) noexcept {
     x[m] = -dt * mean[m] / p.c_pf;
     h[m] *= granule_.ampa.decay;
   }
-  for (std::size_t m = 0; m < 4 * M; ++m) factor[m] = x[m] > -0x1p-54 ? 1.0 : remembered_exp(x[m]);
+  for (std::size_t m = 0; m < 4 * M; ++m) factor[m] = x[m] > -0x1p-54 ? 1.0 : std::exp(x[m]);
   const std::size_t base = j * mm_;
   kernels_.tabulate_pairs(M, leak_, mean, factor, &g_ab_[base], &f_ab_[base], &g_cd_[base], &f_cd_[base]);
-}
-
-// std::exp(x), remembered: a fibre's trace takes the same values every cycle of its firing
-// and each time it falls silent from it, so nearly every x has been seen.
-double GranuleClasses::remembered_exp(double x) noexcept {
-  const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
-  ExpMemo& e = exp_memo_[(bits * 0x9E3779B97F4A7C15ull) >> (64 - kExpMemoBits)];
-  if (e.x_bits != bits) e = {bits, std::exp(x)};
-  return e.value;
 }
 
 bool GranuleClasses::group_side(bool regroup, const float* g, const float* f, std::uint32_t* group,

@@ -62,7 +62,6 @@ class GranuleClasses {
     std::uint32_t cls = 0, stamp = 0;
   };
   void tabulate_pairs(std::size_t j) noexcept;
-  double remembered_exp(double x) noexcept;
   // Groups the MM pair values of one side of a joint (afresh when `regroup`, else only when
   // a group split); true when one split.
   bool group_side(bool regroup, const float* g, const float* f, std::uint32_t* group, std::uint32_t* prev_group,
@@ -95,12 +94,6 @@ class GranuleClasses {
   std::size_t m_ = 0, mm_ = 0, cells_per_joint_ = 0;
 
   std::vector<double> trace_ns_;  // one AMPA trace per MF (all MF->GC weights are equal)
-  struct ExpMemo {
-    std::uint64_t x_bits = 0;  // 0: +0.0, whose exp is 1 (never asked: x < -2^-54)
-    double value = 1.0;
-  };
-  static constexpr unsigned kExpMemoBits = 10;
-  ExpMemo exp_memo_[std::size_t{1} << kExpMemoBits];  // direct-mapped, 16 kB
   std::vector<float> g_ab_, f_ab_, g_cd_, f_cd_;  // pair values, joints * MM each
   // Groups of equal pair values, per joint (local indices), now and one substep ago.
   std::vector<std::uint32_t> row_group_, prev_row_group_, col_group_, prev_col_group_;
