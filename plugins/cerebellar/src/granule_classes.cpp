@@ -65,9 +65,10 @@ GranuleClasses::GranuleClasses(const NetworkShape& shape, const LifStepper& gran
   const std::size_t capacity = shape.joints * slot_capacity_;
   v_mv_.assign(capacity, 0.0f);
   refractory_.assign(capacity, 0);
-  for (auto* v : {&rep_ab_, &rep_cd_, &count_, &new_slot_, &free_}) v->assign(capacity, 0);
+  for (auto* v : {&rep_ab_, &rep_cd_, &count_, &free_}) v->assign(capacity, 0);
+  new_slot_.assign(slot_capacity_, 0);  // one joint's at a time, by local slot
   is_free_.assign(capacity, 0);
-  moved_.assign(capacity, Moved{});
+  moved_.assign(slot_capacity_, Moved{});
   slots_.assign(shape.joints, 0);
   live_.assign(shape.joints, 0);
   free_count_.assign(shape.joints, 0);
@@ -299,7 +300,7 @@ void GranuleClasses::rekey_movers(std::size_t j) noexcept {
   // look-ups still name them).
   live_[j] = 0;
   for (auto c = static_cast<std::uint32_t>(first_slot); c < first_slot + slots_[j]; ++c) {
-    if (moved_[c].stamp == pass_) settle(c);
+    if (moved_[c - first_slot].stamp == pass_) settle(j, c);
     if (count_[c] != 0) ++live_[j];
   }
   for (auto c = static_cast<std::uint32_t>(first_slot); c < first_slot + slots_[j]; ++c)
@@ -316,7 +317,7 @@ void GranuleClasses::release(std::size_t j, std::uint32_t c) noexcept {
 // first of them the rest find it by the old class alone. Counted when the pass ends.
 inline std::uint32_t GranuleClasses::moved_to(std::size_t j, std::uint32_t c, std::uint32_t groups, std::size_t ab,
                                               std::size_t cd) noexcept {
-  Moved& m = moved_[c];
+  Moved& m = moved_[c - j * slot_capacity_];
   if (m.stamp != pass_ || m.groups != groups) [[unlikely]]
     retarget(j, c, groups, ab, cd);
   ++m.cells;
@@ -326,7 +327,8 @@ inline std::uint32_t GranuleClasses::moved_to(std::size_t j, std::uint32_t c, st
 // A class of the same state and groups: one there is, one made this pass, or a new one.
 void GranuleClasses::retarget(std::size_t j, std::uint32_t c, std::uint32_t groups, std::size_t ab,
                               std::size_t cd) noexcept {
-  if (moved_[c].stamp == pass_) settle(c);
+  Moved& m = moved_[c - j * slot_capacity_];
+  if (m.stamp == pass_) settle(j, c);
   const std::uint64_t state = state_key(c), key = groups_key(j, static_cast<std::uint32_t>(ab), static_cast<std::uint32_t>(cd));
   KeySlot& slot = find_slot(state, key);
   std::uint32_t to = slot.cls;
@@ -334,11 +336,11 @@ void GranuleClasses::retarget(std::size_t j, std::uint32_t c, std::uint32_t grou
     to = new_class(j, v_mv_[c], refractory_[c], static_cast<std::uint32_t>(ab), static_cast<std::uint32_t>(cd));
     insert_slot(slot, state, key, to);
   }
-  moved_[c] = {groups, to, pass_, 0};
+  m = {groups, to, pass_, 0};
 }
 
-void GranuleClasses::settle(std::uint32_t c) noexcept {
-  Moved& m = moved_[c];
+void GranuleClasses::settle(std::size_t j, std::uint32_t c) noexcept {
+  Moved& m = moved_[c - j * slot_capacity_];
   count_[m.cls] += m.cells;
   count_[c] -= m.cells;
   m.cells = 0;
@@ -388,8 +390,9 @@ void GranuleClasses::merge_equal_classes(std::size_t j) noexcept {
   next_table_stamp();
   const auto first_slot = static_cast<std::uint32_t>(j * slot_capacity_);
   std::size_t merged = 0;
+  std::uint32_t* const to = new_slot_.data();  // by local slot
   for (std::uint32_t c = first_slot; c < first_slot + slots_[j]; ++c) {
-    new_slot_[c] = c;
+    to[c - first_slot] = c;
     if (count_[c] == 0) continue;
     const std::uint64_t state = state_key(c), groups = groups_key(j, rep_ab_[c], rep_cd_[c]);
     KeySlot& slot = find_slot(state, groups);
@@ -397,7 +400,7 @@ void GranuleClasses::merge_equal_classes(std::size_t j) noexcept {
       insert_slot(slot, state, groups, c);
       continue;
     }
-    new_slot_[c] = slot.cls;
+    to[c - first_slot] = slot.cls;
     count_[slot.cls] += count_[c];
     count_[c] = 0;
     --live_[j];
@@ -413,14 +416,14 @@ void GranuleClasses::merge_equal_classes(std::size_t j) noexcept {
   // A few: one branch-free (vectorised) pass over the joint's cells each.
   std::uint32_t* const cells = &cls_[j * cells_per_joint_];
   for (std::size_t k = 0; k < merged; ++k) {
-    const std::uint32_t gone = merged_[k], into = new_slot_[gone];
+    const std::uint32_t gone = merged_[k], into = to[gone - first_slot];
     for (std::size_t i = 0; i < cells_per_joint_; ++i) cells[i] = cells[i] == gone ? into : cells[i];
   }
 }
 
 void GranuleClasses::compact(std::size_t j) noexcept {
   const auto first_slot = static_cast<std::uint32_t>(j * slot_capacity_);
-  for (std::uint32_t c = first_slot; c < first_slot + slots_[j]; ++c) new_slot_[c] = c;
+  for (std::uint32_t c = first_slot; c < first_slot + slots_[j]; ++c) new_slot_[c - first_slot] = c;
   close_up(j);
 }
 
@@ -428,13 +431,15 @@ void GranuleClasses::compact(std::size_t j) noexcept {
 // earlier one (new_slot_) follows it.
 void GranuleClasses::close_up(std::size_t j) noexcept {
   const auto first_slot = static_cast<std::uint32_t>(j * slot_capacity_);
+  std::uint32_t* const to = new_slot_.data();  // by local slot
   std::uint32_t kept = first_slot;
   for (std::uint32_t c = first_slot; c < first_slot + slots_[j]; ++c) {
+    std::uint32_t& mine = to[c - first_slot];
     if (count_[c] == 0) {
-      if (new_slot_[c] != c) new_slot_[c] = new_slot_[new_slot_[c]];  // its class, already placed
+      if (mine != c) mine = to[mine - first_slot];  // its class's, already placed
       continue;
     }
-    new_slot_[c] = kept;  // kept <= c: its old content was read before
+    mine = kept;  // kept <= c: its old content was read before
     is_free_[kept] = 0;
     v_mv_[kept] = v_mv_[c];
     refractory_[kept] = refractory_[c];
@@ -452,7 +457,7 @@ void GranuleClasses::close_up(std::size_t j) noexcept {
 // Every cell of joint j to new_slot_ of its class (one of the joint's first `slots`).
 void GranuleClasses::relabel(std::size_t j, std::size_t slots) noexcept {
   const auto first_slot = static_cast<std::uint32_t>(j * slot_capacity_);
-  kernels_.relabel(cells_per_joint_, &cls_[j * cells_per_joint_], &new_slot_[first_slot], first_slot, slots);
+  kernels_.relabel(cells_per_joint_, &cls_[j * cells_per_joint_], new_slot_.data(), first_slot, slots);
 }
 
 std::uint32_t GranuleClasses::new_class(std::size_t j, float v, std::int32_t r, std::uint32_t ab,

@@ -71,7 +71,7 @@ class GranuleClasses {
   void rekey_movers(std::size_t j) noexcept;
   std::uint32_t moved_to(std::size_t j, std::uint32_t c, std::uint32_t groups, std::size_t ab, std::size_t cd) noexcept;
   void retarget(std::size_t j, std::uint32_t c, std::uint32_t groups, std::size_t ab, std::size_t cd) noexcept;
-  void settle(std::uint32_t c) noexcept;
+  void settle(std::size_t j, std::uint32_t c) noexcept;
   void next_table_stamp() noexcept;
   KeySlot& find_slot(std::uint64_t state, std::uint64_t groups) noexcept;
   void insert_slot(KeySlot& slot, std::uint64_t state, std::uint64_t groups, std::uint32_t cls) noexcept;
@@ -134,9 +134,9 @@ class GranuleClasses {
   struct Moved {
     std::uint32_t groups = 0, cls = 0, stamp = 0, cells = 0;
   };
-  std::vector<Moved> moved_;
+  std::vector<Moved> moved_;  // the joint being re-keyed's, by local slot
   std::uint32_t pass_ = 0;
-  std::vector<std::uint32_t> new_slot_;  // merging and compaction: old slot -> new slot
+  std::vector<std::uint32_t> new_slot_;  // merging and compaction, one joint's: old slot (local) -> new slot
   // Merged classes whose members are renamed one class at a time (more: through new_slot_).
   static constexpr std::size_t kFewMerged = 4;
   std::uint32_t merged_[kFewMerged] = {};
