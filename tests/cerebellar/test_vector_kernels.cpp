@@ -81,11 +81,7 @@ void expect_same_granule_classes(std::size_t pairs) {
   step.g_cd = g_cd.data();
   step.f_cd = f_cd.data();
   step.pairs = pairs;
-  step.gl = static_cast<float>(p.gl_ns);
-  step.gl_el = static_cast<float>(p.gl_ns * p.el_mv);
-  step.e_exc = static_cast<float>(p.e_exc_mv);
-  step.el = static_cast<float>(p.el_mv);
-  step.vthr = static_cast<float>(p.vthr_mv);
+  step.set_cell(p);
   std::vector<float> v(n);
   std::vector<std::int32_t> r(n);
   std::vector<std::uint32_t> ab(n), cd(n);

@@ -482,11 +482,7 @@ void GranuleClasses::update_classes(std::size_t j) noexcept {
   step.g_cd = &g_cd_[base];
   step.f_cd = &f_cd_[base];
   step.pairs = mm_;
-  step.gl = static_cast<float>(p.gl_ns);
-  step.gl_el = static_cast<float>(p.gl_ns * p.el_mv);
-  step.e_exc = static_cast<float>(p.e_exc_mv);
-  step.el = static_cast<float>(p.el_mv);
-  step.vthr = static_cast<float>(p.vthr_mv);
+  step.set_cell(p);
   const std::size_t n_fired =
       kernels_.advance_granule_classes(step, slots_[j], &v_mv_[first_slot], &refractory_[first_slot],
                                        &rep_ab_[first_slot], &rep_cd_[first_slot], fired_slots_.data());

@@ -19,6 +19,14 @@ struct GranuleStep {
   const float *g_ab = nullptr, *f_ab = nullptr, *g_cd = nullptr, *f_cd = nullptr;
   std::size_t pairs = 0;  // entries of each table
   float gl = 0, gl_el = 0, e_exc = 0, el = 0, vthr = 0;
+  // The cell's constants in the float the reference's granule update uses.
+  void set_cell(const LifParams& p) noexcept {
+    gl = static_cast<float>(p.gl_ns);
+    gl_el = static_cast<float>(p.gl_ns * p.el_mv);
+    e_exc = static_cast<float>(p.e_exc_mv);
+    el = static_cast<float>(p.el_mv);
+    vthr = static_cast<float>(p.vthr_mv);
+  }
 };
 
 // One cell's share of a CF spike's LTD (ltd_history.hpp): its row and the kernel values of
