@@ -216,7 +216,6 @@ struct LoopBenchFigures {
   double simulated_s = 0.0, cpu_s = 0.0, arm_s = 0.0, ctl_s = 0.0, peak_rss_mb = 0.0;
   Percentiles cpu, wall, arm_cpu, ctl_cpu;
   cerebellar::LayerSpikes spikes;
-  std::uint64_t deferred = 0, max_wait = 0;
   double mae_first = 0.0, mae_last = 0.0;
   const char* engine = "fast";
   double per_s(std::uint64_t n) const { return static_cast<double>(n) / simulated_s; }
@@ -235,9 +234,6 @@ LoopBenchFigures figures_of(const LoopBench& b, const LoopBenchRun& r) {
   f.peak_rss_mb = process_memory().peak_mib;
   const cerebellar::CerebellumEngine& net = *b.controller.network();
   f.spikes = net.total_spikes();
-  const auto* fast = b.controller.fast_network();
-  f.deferred = fast != nullptr ? fast->ltd_stats().deferred_updates : 0;
-  f.max_wait = fast != nullptr ? fast->ltd_stats().max_delay_steps : 0;
   f.mae_first = r.results.empty() ? 0.0 : r.results.front().mae_rad;
   f.mae_last = r.results.empty() ? 0.0 : r.results.back().mae_rad;
   f.engine = net.kind() == cerebellar::EngineKind::kFast ? "fast" : "reference";
@@ -262,7 +258,6 @@ void print_json(const LoopBench& b, const LoopBenchRun& r, const LoopBenchFigure
   j.field("peak_rss_mb", f.peak_rss_mb).field("build_s", b.build_s);
   j.key("spikes_per_s").begin_object().field("mf", f.per_s(f.spikes.mf)).field("gc", f.per_s(f.spikes.gc));
   j.field("pc", f.per_s(f.spikes.pc)).field("dcn", f.per_s(f.spikes.dcn)).field("cf", f.per_s(f.spikes.cf)).end_object();
-  j.field("ltd_deferred_updates", f.deferred).field("ltd_max_delay_steps", f.max_wait);
   j.field("trials_scored", static_cast<std::uint64_t>(r.results.size()));
   j.field("mae_first_rad", f.mae_first).field("mae_last_rad", f.mae_last);
   j.key("config").begin_object().field("task", b.task_file).field("engine", f.engine);
@@ -287,11 +282,8 @@ void print_text(const LoopBench& b, const LoopBenchRun& r, const LoopBenchFigure
               f.arm_cpu.mean, f.arm_cpu.p50, f.arm_cpu.p999, f.ctl_cpu.mean, f.ctl_cpu.p50, f.ctl_cpu.p999,
               100.0 * f.arm_s / f.cpu_s);
   std::printf("  peak RSS %.1f MB; controller built in %.3f s\n", f.peak_rss_mb, b.build_s);
-  std::printf("  spikes/s: mf %.0f  gc %.0f  pc %.0f  dcn %.0f  cf %.0f;  LTD deferred %llu updates (longest wait "
-              "%llu steps)\n",
-              f.per_s(f.spikes.mf), f.per_s(f.spikes.gc), f.per_s(f.spikes.pc), f.per_s(f.spikes.dcn),
-              f.per_s(f.spikes.cf), static_cast<unsigned long long>(f.deferred),
-              static_cast<unsigned long long>(f.max_wait));
+  std::printf("  spikes/s: mf %.0f  gc %.0f  pc %.0f  dcn %.0f  cf %.0f\n", f.per_s(f.spikes.mf),
+              f.per_s(f.spikes.gc), f.per_s(f.spikes.pc), f.per_s(f.spikes.dcn), f.per_s(f.spikes.cf));
   std::printf("  MAE first trial %.4f rad, last %.4f rad (%zu whole trials)\n", f.mae_first, f.mae_last,
               r.results.size());
 }

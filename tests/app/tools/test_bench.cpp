@@ -111,7 +111,6 @@ TEST(BenchProgram, LoopJsonHasTheIssueKeysAndTheSplitAddsUp) {
   EXPECT_GE(*rt_arm, *rt) << r.out;
   EXPECT_GT(*share, 0.0) << r.out;
   EXPECT_LT(*share, 1.0) << r.out;
-  ASSERT_TRUE(json_number(r.out, "ltd_deferred_updates").has_value()) << r.out;  // the budget's report
 }
 
 TEST(BenchProgram, CerebellumRejectsAnUnknownEngineNamingTheOption) {
