@@ -7,11 +7,19 @@ set(idl_dir ${CMAKE_CURRENT_SOURCE_DIR}/idl)
 idlc_generate(TARGET purkinje_dds_ros2_types NO_TYPE_INFO BASE_DIR ${idl_dir} INCLUDES ${idl_dir} FILES
   ${idl_dir}/builtin_interfaces/msg/Time.idl
   ${idl_dir}/std_msgs/msg/Header.idl
+  ${idl_dir}/std_msgs/msg/Empty.idl
+  ${idl_dir}/std_msgs/msg/MultiArrayDimension.idl
+  ${idl_dir}/std_msgs/msg/MultiArrayLayout.idl
+  ${idl_dir}/std_msgs/msg/Float64MultiArray.idl
+  ${idl_dir}/rmw_dds_common/msg/Gid.idl
+  ${idl_dir}/rmw_dds_common/msg/NodeEntitiesInfo.idl
+  ${idl_dir}/rmw_dds_common/msg/ParticipantEntitiesInfo.idl
   ${idl_dir}/sensor_msgs/msg/JointState.idl
   ${idl_dir}/baxter_core_msgs/msg/JointCommand.idl)
 
 add_library(purkinje_hal_dds STATIC
   src/dds_config.cpp
+  src/ros_environment.cpp
   src/dds_entities.cpp
   src/joint_state_matching.cpp
   src/dds_hardware.cpp

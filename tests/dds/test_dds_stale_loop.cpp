@@ -1,6 +1,6 @@
 // The loop over the DDS backend when the robot goes quiet: no state yet, then state, then
 // none for stale_after_ticks reads, then state again. The loop holds (the robot sees the
-// hold on the wire) and resumes, and the run never stops.
+// hold on the wire), holds the returned pose until told to resume, and never stops.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -72,7 +72,7 @@ struct LoopOverDds {
   ControlLoop loop{hardware, {500.0, ClockMode::kWallClock, 0}};
 };
 
-TEST(DdsStaleLoop, HoldsOnTheWireWhileStateIsStaleAndResumesWhenItReturns) {
+TEST(DdsStaleLoop, HoldsOnTheWireWhileStaleThenHoldsTheReturnedPoseUntilResumed) {
   LoopOverDds s(162);  // 160 is dds.alloc's
   ASSERT_TRUE(s.ready());
   auto& [config, hardware, robot, controller, loop] = s;
@@ -105,15 +105,29 @@ TEST(DdsStaleLoop, HoldsOnTheWireWhileStateIsStaleAndResumesWhenItReturns) {
   for (std::size_t j = 0; j < 7; ++j) EXPECT_EQ(received.message.command[j], static_cast<double>(j) + 0.125) << j;
   EXPECT_EQ(received.message.names, config.joint_names);
 
-  robot.publish(joint_state_message(config, 2));
+  // State returns with the arm 0.5 rad further on every joint (a robot restarted or moved by
+  // hand): the loop holds there, on the wire, and the controller waits until told.
+  hal::JointStateMessage moved = joint_state_message(config, 2);
+  for (double& q : moved.position) q += 0.5;
+  robot.publish(moved);
   ASSERT_TRUE(eventually([&] { return hardware.counters().accepted == 2; }));
   ASSERT_TRUE(loop.run_ticks(1));
   EXPECT_FALSE(loop.state_stale());
+  EXPECT_TRUE(loop.awaiting_resume());
+  EXPECT_EQ(controller.activations, 1);
+  ASSERT_TRUE(eventually([&] {
+    return robot.latest_command(received) && received.message.mode == hal::baxter_mode::kPosition &&
+           received.message.command.size() == 7 && received.message.command[0] == 0.625;
+  }));
+  for (std::size_t j = 0; j < 7; ++j) EXPECT_EQ(received.message.command[j], static_cast<double>(j) + 0.625) << j;
+
+  ASSERT_TRUE(loop.set_controller(&controller));
+  ASSERT_TRUE(loop.run_ticks(1));
   EXPECT_EQ(controller.activations, 2);
   EXPECT_EQ(controller.activated_at_stamp_s, 2.0);  // re-activated from the returned state
   ASSERT_TRUE(robot_sees_mode(robot, hal::baxter_mode::kTorque, received));
 
-  EXPECT_EQ(loop.ticks_done(), 7u);
+  EXPECT_EQ(loop.ticks_done(), 8u);
   EXPECT_EQ(loop.stale_ticks(), 3u);
   std::vector<SwitchEvent> events;
   SwitchEvent e;

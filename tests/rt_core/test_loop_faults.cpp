@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <vector>
 
 #include "purkinje/loop/control_loop.hpp"
@@ -39,7 +40,7 @@ class RecordLog final : public TickObserver {
 
 // --- Stale state
 
-TEST(StaleState, HoldsTheLastGoodPositionThenReactivatesFromThePresentState) {
+TEST(StaleState, HoldsTheLastGoodPositionThenThePresentPoseUntilResumed) {
   auto hw = make_mock();
   hw.set_state(at(0.3, -0.6));
   ConstantTorque a("a", 1.0);
@@ -67,20 +68,33 @@ TEST(StaleState, HoldsTheLastGoodPositionThenReactivatesFromThePresentState) {
   EXPECT_TRUE(status.state_stale);
   EXPECT_EQ(status.stale_ticks, 3u);
 
+  // State returns with the arm elsewhere (a restarted robot, a reference that moved on): the
+  // loop holds where the arm is now, and the controller stays suspended until told.
   hw.set_stale(false);
   hw.set_state(at(0.35, -0.55));
   ASSERT_TRUE(loop.run_ticks(2));
   EXPECT_FALSE(loop.state_stale());
+  EXPECT_TRUE(loop.awaiting_resume());
   EXPECT_EQ(loop.stale_ticks(), 3u);
+  EXPECT_EQ(a.activations, 1);
+  EXPECT_EQ(a.updates, 5);
+  EXPECT_EQ(loop.active_controller(), &a);
+  EXPECT_EQ(hw.last_command().mode, CommandMode::kPosition);
+  EXPECT_EQ(hw.last_command().position_rad[0], 0.35);
+  EXPECT_EQ(hw.last_command().position_rad[1], -0.55);
+
+  // Told (the app re-approaches first): bumpless from the present state and the hold command.
+  ASSERT_TRUE(loop.set_controller(&a));
+  ASSERT_TRUE(loop.run_ticks(1));
+  EXPECT_FALSE(loop.awaiting_resume());
   EXPECT_EQ(a.activations, 2);
-  EXPECT_EQ(a.updates, 7);
-  EXPECT_EQ(a.activated_at.position_rad[0], 0.35);  // bumpless from the present state...
-  EXPECT_EQ(a.last_at_activation.mode, CommandMode::kPosition);  // ...and the hold command
-  EXPECT_EQ(a.last_at_activation.position_rad[1], -0.6);
+  EXPECT_EQ(a.activated_at.position_rad[0], 0.35);
+  EXPECT_EQ(a.last_at_activation.mode, CommandMode::kPosition);
+  EXPECT_EQ(a.last_at_activation.position_rad[1], -0.55);
   EXPECT_EQ(hw.last_command().mode, CommandMode::kTorque);
   EXPECT_EQ(hw.last_command().torque_nm[0], 1.0);
 
-  ASSERT_EQ(log.records.size(), 10u);
+  ASSERT_EQ(log.records.size(), 11u);
   for (std::size_t k = 0; k < log.records.size(); ++k)
     EXPECT_EQ(log.records[k].state_stale, k >= 5 && k < 8) << k;
 
@@ -94,7 +108,106 @@ TEST(StaleState, HoldsTheLastGoodPositionThenReactivatesFromThePresentState) {
   EXPECT_EQ(events[1].kind, SwitchKind::kStateRestored);
   EXPECT_EQ(events[1].tick, 8u);
   EXPECT_STREQ(events[1].from, kLoopHoldName);
-  EXPECT_STREQ(events[1].to, "a");
+  EXPECT_STREQ(events[1].to, kLoopHoldName);
+}
+
+TEST(StaleState, ASwitchToTheHeldControllerResumesIt) {
+  auto hw = make_mock();
+  ConstantTorque a("a", 1.0);
+  ControlLoop loop(hw, {kRateHz, ClockMode::kLockstep});
+  ASSERT_TRUE(loop.set_controller(&a));
+  ASSERT_TRUE(loop.run_ticks(2));
+  hw.set_stale(true);
+  ASSERT_TRUE(loop.run_ticks(1));
+  hw.set_stale(false);
+  ASSERT_TRUE(loop.run_ticks(1));
+  ASSERT_TRUE(loop.awaiting_resume());
+  ASSERT_TRUE(loop.request_switch(&a));
+  ASSERT_TRUE(loop.run_ticks(1));
+  EXPECT_FALSE(loop.awaiting_resume());
+  EXPECT_EQ(a.activations, 2);
+  EXPECT_EQ(hw.last_command().torque_nm[0], 1.0);
+}
+
+// The guard's position bound: whatever the controller asks, and across a stale episode whose
+// return finds the arm elsewhere, no position command moves a joint faster than its rate.
+TEST(StaleState, NoPositionCommandOutrunsTheVelocityBound) {
+  class Jump final : public Controller {  // asks for 1 rad away at once
+   public:
+    const char* name() const noexcept override { return "jump"; }
+    CommandMode claimed_interface() const noexcept override { return CommandMode::kPosition; }
+    void configure(const ControllerConfig&) override {}
+    Status activate(const JointState&, const JointCommand&) noexcept override { return Status::ok(); }
+    Status update(const UpdateInput& in, JointCommand& cmd) noexcept override {
+      cmd.mode = CommandMode::kPosition;
+      cmd.dof = in.state->dof;
+      cmd.position_rad = in.state->position_rad;
+      cmd.position_rad[0] += 1.0;
+      return Status::ok();
+    }
+    void deactivate() noexcept override {}
+    void cleanup() override {}
+  } jump;
+  auto hw = make_mock();
+  hw.set_state(at(0.0, 0.0));
+  constexpr double kRateRadS = 1.5;  // Baxter's URDF <limit velocity> for s0..e1
+  CommandGuardConfig guard;
+  guard.max_position_rate_rad_s = {kRateRadS, kRateRadS};
+  RecordLog log(40);
+  ControlLoop loop(hw, {kRateHz, ClockMode::kLockstep});
+  loop.set_command_guard(guard);
+  loop.set_observer(&log);
+  ASSERT_TRUE(loop.set_controller(&jump));
+  ASSERT_TRUE(loop.run_ticks(10));
+  hw.set_stale(true);
+  ASSERT_TRUE(loop.run_ticks(5));
+  hw.set_stale(false);
+  hw.set_state(at(-0.8, 0.4));  // back, far from the hold
+  ASSERT_TRUE(loop.run_ticks(5));
+  ASSERT_TRUE(loop.set_controller(&jump));
+  ASSERT_TRUE(loop.run_ticks(10));
+
+  const double step_rad = kRateRadS * kPeriodS;
+  ASSERT_EQ(log.records.size(), 30u);
+  EXPECT_NEAR(log.records[0].command.position_rad[0], step_rad, 1e-12);  // from the measured pose
+  for (std::size_t k = 1; k < log.records.size(); ++k) {
+    const JointCommand& c = log.records[k].command;
+    ASSERT_EQ(c.mode, CommandMode::kPosition) << k;
+    // The hold at the returned pose is where the arm is: no step at all.
+    const JointVector& from = k == 15 ? log.records[k].state.position_rad : log.records[k - 1].command.position_rad;
+    for (std::size_t j = 0; j < 2; ++j) EXPECT_LE(std::abs(c.position_rad[j] - from[j]), step_rad + 1e-12) << k << "," << j;
+  }
+  EXPECT_EQ(log.records[15].command.position_rad[0], -0.8);
+}
+
+// --- Hold fallback
+
+TEST(HoldFallback, AFaultWithoutAFallbackHoldsTheMeasuredPoseInPositionModeAndTheRunGoesOn) {
+  auto hw = make_mock();
+  hw.set_state(at(0.2, -0.4));
+  test::Faulty nan(test::Faulty::Failure::kNan, 3);
+  ControlLoop loop(hw, {kRateHz, ClockMode::kLockstep});
+  ASSERT_TRUE(loop.set_hold_fallback(true));
+  ASSERT_TRUE(loop.set_controller(&nan));
+  const Status status = loop.run_ticks(6);
+  ASSERT_TRUE(status) << status.message;  // without the hold fallback the run stops here
+  EXPECT_EQ(loop.ticks_done(), 6u);
+  EXPECT_EQ(loop.active_controller(), nullptr);
+  EXPECT_EQ(hw.last_command().mode, CommandMode::kPosition);
+  EXPECT_EQ(hw.last_command().position_rad[0], 0.2);
+  EXPECT_EQ(hw.last_command().position_rad[1], -0.4);
+  const auto events = drain(loop);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].kind, SwitchKind::kNonFinite);
+  EXPECT_EQ(events[0].tick, 3u);
+  EXPECT_STREQ(events[0].to, kLoopHoldName);
+}
+
+TEST(HoldFallback, IsRefusedOnTorqueOnlyHardware) {
+  auto hw = make_mock({CommandMode::kTorque});
+  ControlLoop loop(hw, {kRateHz, ClockMode::kLockstep});
+  EXPECT_FALSE(loop.set_hold_fallback(true));
+  EXPECT_FALSE(loop.hold_fallback());
 }
 
 // Torque-only: the hold is zero torque, reached and left through the rate limit, so

@@ -19,11 +19,14 @@
         <publish>
           <topics>
             <topic>TOPICS</topic>
+            <!-- ROS 2's graph topic (ros2 node list), as SROS2 grants it to every node. -->
+            <topic>ros_discovery_info</topic>
           </topics>
         </publish>
         <subscribe>
           <topics>
             <topic>TOPICS</topic>
+            <topic>ros_discovery_info</topic>
           </topics>
         </subscribe>
       </allow_rule>

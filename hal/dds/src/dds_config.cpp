@@ -39,8 +39,29 @@ void validate(const DdsConfig& config) {
   if (config.modes.empty()) fail("modes", "position and/or torque", "none");
   for (CommandMode mode : config.modes)
     if (mode == CommandMode::kNone) fail("modes", "position and/or torque", "none");
+  if (!(std::isfinite(config.state_rate_hz) && config.state_rate_hz >= 1.0 && config.state_rate_hz <= 10000.0))
+    fail("state_rate_hz", "the robot's state rate in Hz, 1..10000", std::to_string(config.state_rate_hz));
+  if (config.suppress_gravity_compensation) {
+    if (config.gravity_suppression_topic.empty())
+      fail("gravity_suppression_topic", "a topic name (ROS 2: rt/<name>)", "an empty string");
+    // Baxter turns its compensation back on when the topic is quieter than 5 Hz.
+    if (!(std::isfinite(config.gravity_suppression_rate_hz) && config.gravity_suppression_rate_hz > 5.0 &&
+          config.gravity_suppression_rate_hz <= 1000.0))
+      fail("gravity_suppression_rate_hz", "more than 5 Hz (Baxter's threshold), at most 1000",
+           std::to_string(config.gravity_suppression_rate_hz));
+  }
+  if (!config.node_namespace.empty() && config.node_namespace.front() != '/')
+    fail("node_namespace", "a ROS 2 namespace starting with /", "'" + config.node_namespace + "'");
   if (!(std::isfinite(config.publish_poll_s) && config.publish_poll_s > 0.0 && config.publish_poll_s < 0.1))
     fail("publish_poll_s", "a poll interval in seconds, 0 < s < 0.1", std::to_string(config.publish_poll_s));
+}
+
+std::uint32_t min_stale_after_ticks(double state_rate_hz, double loop_rate_hz) {
+  return static_cast<std::uint32_t>(std::ceil(loop_rate_hz / state_rate_hz - 1e-9)) + 1;
+}
+
+std::uint32_t default_stale_after_ticks(double state_rate_hz, double loop_rate_hz) {
+  return 3 * static_cast<std::uint32_t>(std::ceil(loop_rate_hz / state_rate_hz - 1e-9));
 }
 
 }  // namespace purkinje::hal

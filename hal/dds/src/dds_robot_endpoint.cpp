@@ -10,6 +10,7 @@
 #include "baxter_core_msgs/msg/JointCommand.h"
 #include "dds_entities.hpp"
 #include "sensor_msgs/msg/JointState.h"
+#include "std_msgs/msg/Empty.h"
 
 namespace purkinje::hal {
 namespace {
@@ -24,16 +25,34 @@ dds_sequence_double view(const std::vector<double>& values) {
 struct DdsRobotEndpoint::Impl {
   explicit Impl(DdsConfig c) : config(std::move(c)) {}
   static void on_command(dds_entity_t reader, void* arg);
+  static void on_suppression(dds_entity_t reader, void* arg);
 
   DdsConfig config;
-  detail::DdsEntity participant;
+  std::unique_ptr<detail::DdsParticipant> participant;
   dds_entity_t state_writer = 0;
   dds_entity_t command_reader = 0;
+  dds_entity_t suppression_reader = 0;
 
   mutable std::mutex mutex;
   mutable std::condition_variable arrived;
   ReceivedCommand latest;
+  std::uint64_t suppressions = 0;
+  std::chrono::steady_clock::time_point last_suppression{};
 };
+
+void DdsRobotEndpoint::Impl::on_suppression(dds_entity_t reader, void* arg) {
+  auto& s = *static_cast<Impl*>(arg);
+  void* samples[1] = {};
+  dds_sample_info_t info;
+  while (dds_take(reader, samples, &info, 1, 1) > 0) {
+    if (info.valid_data) {
+      std::lock_guard lock(s.mutex);
+      ++s.suppressions;
+      s.last_suppression = std::chrono::steady_clock::now();
+    }
+    dds_return_loan(reader, samples, 1);
+  }
+}
 
 void DdsRobotEndpoint::Impl::on_command(dds_entity_t reader, void* arg) {
   auto& s = *static_cast<Impl*>(arg);
@@ -62,31 +81,35 @@ void DdsRobotEndpoint::Impl::on_command(dds_entity_t reader, void* arg) {
 DdsRobotEndpoint::DdsRobotEndpoint(DdsConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {
   Impl& s = *impl_;
   validate(s.config);
-  s.participant.reset(
-      detail::checked(dds_create_participant(s.config.domain_id, nullptr, nullptr), "dds robot: participant"));
-  const dds_entity_t p = s.participant.get();
-  const dds_entity_t state_topic = detail::checked(
-      dds_create_topic(p, &sensor_msgs_msg_dds__JointState__desc, s.config.state_topic.c_str(), nullptr, nullptr),
-      "dds robot: state topic");
-  const dds_entity_t command_topic = detail::checked(
-      dds_create_topic(p, &baxter_core_msgs_msg_dds__JointCommand__desc, s.config.command_topic.c_str(), nullptr,
-                       nullptr),
-      "dds robot: command topic");
-  const dds_entity_t publisher = detail::make_publisher(p, s.config.partition);
-  const dds_entity_t subscriber = detail::make_subscriber(p, s.config.partition);
-  dds_qos_t* qos = detail::make_qos(s.config.qos);
+  s.participant = std::make_unique<detail::DdsParticipant>(s.config, "dds robot", s.config.robot_node_name);
+  detail::DdsParticipant& p = *s.participant;
+  s.state_writer = p.writer(&sensor_msgs_msg_dds__JointState__desc, s.config.state_topic, s.config.qos);
   dds_listener_t* listener = dds_create_listener(&s);
   dds_lset_data_available(listener, &Impl::on_command);
-  s.state_writer = dds_create_writer(publisher, state_topic, qos, nullptr);
-  s.command_reader = dds_create_reader(subscriber, command_topic, qos, listener);
+  try {
+    s.command_reader = p.reader(&baxter_core_msgs_msg_dds__JointCommand__desc, s.config.command_topic, s.config.qos, listener);
+    // Heard whether or not the config asks the controller side to send it: the robot decides.
+    if (!s.config.gravity_suppression_topic.empty()) {
+      dds_lset_data_available(listener, &Impl::on_suppression);
+      s.suppression_reader = p.reader(&std_msgs_msg_dds__Empty__desc, s.config.gravity_suppression_topic,
+                                      {DdsQos::Reliability::kBestEffort, DdsQos::Durability::kVolatile, 1}, listener);
+    }
+  } catch (...) {
+    dds_delete_listener(listener);
+    throw;
+  }
   dds_delete_listener(listener);
-  dds_delete_qos(qos);
-  detail::checked(s.state_writer, "dds robot: state writer");
-  detail::checked(s.command_reader, "dds robot: command reader");
 }
 
 // Deleting the participant first waits for a running listener, which uses the mutex.
 DdsRobotEndpoint::~DdsRobotEndpoint() { impl_->participant.reset(); }
+
+bool DdsRobotEndpoint::gravity_suppressed(double within_s, std::uint64_t* received) const {
+  std::lock_guard lock(impl_->mutex);
+  if (received != nullptr) *received = impl_->suppressions;
+  return impl_->suppressions > 0 &&
+         std::chrono::steady_clock::now() - impl_->last_suppression <= std::chrono::duration<double>(within_s);
+}
 
 void DdsRobotEndpoint::publish(const JointState& state) {
   const std::size_t dof = impl_->config.joint_names.size();

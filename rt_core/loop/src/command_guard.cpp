@@ -17,6 +17,13 @@ void CommandGuard::configure(const CommandGuardConfig& config, const HardwareInt
   supports_position_ = hardware.supports(CommandMode::kPosition);
   supports_torque_ = hardware.supports(CommandMode::kTorque);
   max_step_nm_ = config.max_torque_rate_nm_s * period_s;
+  for (std::size_t j = 0; j < kMaxJoints; ++j) {
+    const double rate = config.max_position_rate_rad_s[j];
+    if (!(std::isfinite(rate) && rate >= 0.0))
+      throw std::invalid_argument("command guard: max_position_rate_rad_s[" + std::to_string(j) +
+                                  "]: expected a number >= 0 (0: no limit), got " + std::to_string(rate));
+    max_position_step_rad_[j] = rate * period_s;
+  }
 }
 
 CommandFault CommandGuard::check(const JointCommand& command, const char*& reason) const noexcept {
@@ -57,6 +64,17 @@ CommandFault CommandGuard::check(const JointCommand& command, const char*& reaso
 
 void CommandGuard::limit_rate(JointCommand& command, const JointCommand& previous,
                               const JointState& state) const noexcept {
+  if (command.mode == CommandMode::kPosition) {
+    // After torque mode the arm is wherever the torque took it: step from there.
+    const bool from_command = previous.mode == CommandMode::kPosition && previous.dof == command.dof;
+    const JointVector& from_rad = from_command ? previous.position_rad : state.position_rad;
+    for (std::size_t j = 0; j < command.dof; ++j) {
+      const double step = max_position_step_rad_[j];
+      if (step > 0.0 && std::isfinite(from_rad[j]))
+        command.position_rad[j] = std::clamp(command.position_rad[j], from_rad[j] - step, from_rad[j] + step);
+    }
+    return;
+  }
   if (max_step_nm_ <= 0.0 || command.mode != CommandMode::kTorque) return;
   // After position mode the backend's loop was producing the torque: continue from what the joint measured.
   const bool from_command = previous.mode == CommandMode::kTorque && previous.dof == command.dof;

@@ -67,6 +67,13 @@ Status ControlLoop::set_fallback(Controller* fallback) noexcept {
   return Status::ok();
 }
 
+Status ControlLoop::set_hold_fallback(bool enabled) noexcept {
+  if (enabled && !hardware_.supports(CommandMode::kPosition))
+    return Status::error("hold fallback: the hardware offers no position mode to hold in");
+  hold_fallback_ = enabled;
+  return Status::ok();
+}
+
 Status ControlLoop::request_switch(Controller* next) noexcept {
   if (next == nullptr) return Status::error("switch: no controller given");
   if (!hardware_.supports(next->claimed_interface()))
@@ -84,6 +91,7 @@ Status ControlLoop::set_controller(Controller* controller) noexcept {
     return Status::error("controller claims a command interface the hardware does not offer");
   if (controller_ != nullptr && active_) controller_->deactivate();
   active_ = false;
+  awaiting_resume_ = false;
   if (estopped()) controller = nullptr;  // the e-stop holds until the run ends
   controller_ = controller;
   needs_activate_ = controller != nullptr;
@@ -121,6 +129,7 @@ void ControlLoop::latch_estop(const JointVector* position_rad) noexcept {
   if (controller_ != nullptr && active_) controller_->deactivate();
   active_ = false;
   needs_activate_ = false;
+  awaiting_resume_ = false;
   controller_ = nullptr;
   in_charge_.store(nullptr, std::memory_order_release);
   if (position_rad != nullptr) {
@@ -138,7 +147,7 @@ void ControlLoop::take_pending_switch(const JointState& state) noexcept {
   Controller* previous = controller_;
   if (estopped()) {
     record_event(SwitchKind::kActivateFailed, kLoopHoldName, next->name(), "emergency stop latched");
-  } else if (next != previous) {
+  } else if (next != previous || awaiting_resume_) {  // a switch to the held controller resumes it
     const Status status = next->activate(state, command_);
     if (!status) {
       record_event(SwitchKind::kActivateFailed, previous != nullptr ? previous->name() : "", next->name(),
@@ -149,6 +158,7 @@ void ControlLoop::take_pending_switch(const JointState& state) noexcept {
       controller_ = next;
       active_ = true;
       needs_activate_ = false;
+      awaiting_resume_ = false;
       in_charge_.store(next, std::memory_order_release);
     }
   }
@@ -195,7 +205,7 @@ Status ControlLoop::compute_command(const JointState& state, const JointReferenc
     hand_over(controller, kind, status.message, state);
     if (controller_ == nullptr) {
       hold_command(hold_position_rad_);
-      return status;
+      return hold_fallback_ ? Status::ok() : status;
     }
   }
   hold_command(hold_position_rad_);
@@ -221,6 +231,7 @@ void ControlLoop::publish_status() noexcept {
 void ControlLoop::hold_while_stale(const char* why) noexcept {
   if (!stale_) {
     stale_ = true;
+    stale_after_state_ = have_state_;
     if (controller_ != nullptr && active_) controller_->deactivate();
     active_ = false;
     needs_activate_ = controller_ != nullptr;
@@ -237,15 +248,28 @@ void ControlLoop::hold_while_stale(const char* why) noexcept {
   }
 }
 
-// The suspended controller is re-activated by compute_command, from this tick's state.
-void ControlLoop::restore_from_stale() noexcept {
+// A position-capable arm is held where it is found (a restarted robot may be anywhere, and
+// the reference moved on meanwhile): nobody resumes until told. Otherwise the suspended
+// controller is re-activated by compute_command, from this tick's state.
+void ControlLoop::restore_from_stale(const JointState& state) noexcept {
   stale_ = false;
-  record_event(SwitchKind::kStateRestored, kLoopHoldName, name_of(controller_), "");
+  if (stale_after_state_ && controller_ != nullptr && hardware_.supports(CommandMode::kPosition)) {
+    awaiting_resume_ = true;
+    needs_activate_ = false;
+    hold_position_rad_ = state.position_rad;
+    // The hold starts at the arm, not at the stale hold: the position step counts from here.
+    command_ = JointCommand{};
+    command_.mode = CommandMode::kPosition;
+    command_.dof = hardware_.dof();
+    command_.position_rad = state.position_rad;
+  }
+  record_event(SwitchKind::kStateRestored, kLoopHoldName, awaiting_resume_ ? kLoopHoldName : name_of(controller_),
+               awaiting_resume_ ? "holding the present pose until resumed" : "");
   publish_status();
 }
 
 Status ControlLoop::control_tick(const JointState& state) noexcept {
-  if (stale_) restore_from_stale();
+  if (stale_) restore_from_stale(state);
   if (!have_state_) {
     hold_position_rad_ = state.position_rad;
     have_state_ = true;
@@ -260,6 +284,10 @@ Status ControlLoop::control_tick(const JointState& state) noexcept {
     reference.position_rad = hold_position_rad_;
   }
   take_pending_switch(state);
+  if (awaiting_resume_) {
+    hold_command(hold_position_rad_);
+    return Status::ok();
+  }
   return compute_command(state, reference);
 }
 
@@ -305,7 +333,7 @@ void ControlLoop::count_lateness(bool late) noexcept {
   late_in_row_ = late ? late_in_row_ + 1 : 0;
   if (config_.overrun_fault_ticks == 0 || late_in_row_ < config_.overrun_fault_ticks) return;
   late_in_row_ = 0;
-  if (controller_ != nullptr && active_ && !stale_)
+  if (controller_ != nullptr && active_ && !stale_ && !awaiting_resume_)
     hand_over(*controller_, SwitchKind::kOverrun, "late ticks in a row reached overrun_fault_ticks", record_.state);
 }
 

@@ -48,9 +48,40 @@ struct DdsConfig {
   // The publisher thread polls the command ring at this interval: the RT thread must not
   // make the system call that waking a sleeping thread takes.
   double publish_poll_s = 50e-6;
+  // How often the robot publishes its state (Baxter: about 100 Hz). stale_after_ticks must
+  // outlast one state period of the loop's ticks (min_stale_after_ticks).
+  double state_rate_hz = 500.0;
+
+  // Baxter adds its own gravity and S1-spring compensation to every torque command unless
+  // std_msgs/Empty arrives on this topic faster than 5 Hz. While true, and while the last
+  // command sent is a torque command, the backend publishes it at gravity_suppression_rate_hz:
+  // the controller then owns gravity (the cerebellum learns it). A position command (the
+  // approach, the loop's hold) stops it, so the robot's compensation is back within 0.2 s.
+  bool suppress_gravity_compensation = false;
+  std::string gravity_suppression_topic = "rt/robot/limb/left/suppress_gravity_compensation";
+  double gravity_suppression_rate_hz = 10.0;
+
+  // The ROS 2 graph (ros_discovery_info): the node each end announces, so `ros2 node list`
+  // and `ros2 node info` show it with its topics. An empty name announces nothing.
+  std::string node_namespace = "/";
+  std::string node_name = "purkinje_controller";       // DdsHardware
+  std::string robot_node_name = "purkinje_sim_robot";  // DdsRobotEndpoint
+  // Cyclone XML added after $CYCLONEDDS_URI's for this domain (ros_environment.hpp: what
+  // ROS_LOCALHOST_ONLY and ROS_AUTOMATIC_DISCOVERY_RANGE ask for); empty: none.
+  std::string cyclone_fragment;
+  // std_msgs/Float64MultiArray topics for live plots (rqt_plot, PlotJuggler, Foxglove):
+  // <prefix>tracking_error_rad and <prefix>command, published by DdsHardware::publish_live;
+  // empty: none (config/dds/robot.yaml's default is rt/purkinje/).
+  std::string live_topic_prefix;
 };
 
 // Off-RT. Throws std::invalid_argument naming the field and the expected form.
 void validate(const DdsConfig& config);
+
+// Reads between two states when the loop runs at loop_rate_hz: a stale rule of fewer than
+// this many reads trips between every two samples (100 Hz state, 500 Hz loop: 6).
+std::uint32_t min_stale_after_ticks(double state_rate_hz, double loop_rate_hz);
+// The default: three state periods (500 Hz state and loop: 3 ticks; 100 Hz state: 15).
+std::uint32_t default_stale_after_ticks(double state_rate_hz, double loop_rate_hz);
 
 }  // namespace purkinje::hal

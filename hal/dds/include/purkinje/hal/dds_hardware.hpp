@@ -29,12 +29,19 @@ struct DdsCounters {
   std::uint64_t commands_published = 0;
   std::uint64_t commands_superseded = 0;     // replaced by a newer one before publishing
   std::uint64_t publish_errors = 0;
+  std::uint64_t rejected_other_writer = 0;   // samples of a second live writer (read() then fails)
+  std::uint64_t writer_changes = 0;          // a new writer took over while state was stale
+  std::uint64_t state_writers = 0;           // writers matched on the state topic now
+  std::uint64_t gravity_suppressions = 0;    // std_msgs/Empty sent to suppress gravity compensation
+  std::uint64_t live_published = 0;          // live-plot samples written
 };
 
 class DdsHardware final : public HardwareInterface {
  public:
   static constexpr const char* kNoStateMessage = "dds hardware: no state received yet";
   static constexpr const char* kStaleStateMessage = "dds hardware: stale state";
+  static constexpr const char* kSecondWriterMessage =
+      "dds hardware: a second writer publishes the state topic (two robots on one domain?)";
 
   // Off-RT. Throws std::invalid_argument on a bad config and std::runtime_error when
   // DDS entities cannot be created.
@@ -53,6 +60,10 @@ class DdsHardware final : public HardwareInterface {
   // RT. Status::stale(kNoStateMessage) before the first good sample;
   // Status::stale(kStaleStateMessage) after stale_after_ticks consecutive reads without a
   // fresh one (the state then holds the last good values). A fresh sample clears it.
+  // The state's writer is the first one heard; another may take over only while state is
+  // stale (a restarted robot). A sample of a second writer while the first is fresh is
+  // dropped and, from then on, read() fails with kSecondWriterMessage: the loop stops and
+  // nothing more is commanded, so neither robot is driven from the other's state.
   Status read(JointState& state) noexcept override;
   // RT. Fails on a mode not offered, a dof not the backend's or a non-finite value;
   // torques are clamped to the effort limits; kNone sends nothing.
@@ -64,6 +75,8 @@ class DdsHardware final : public HardwareInterface {
   bool wait_for_state(double timeout_s) const;
   // Waits until a robot endpoint matched both topics; false on timeout.
   bool wait_for_peer(double timeout_s) const;
+  // Off-RT, one thread at a time: writes the live-plot topics (no-op without a prefix).
+  void publish_live(const JointVector& tracking_error_rad, const JointCommand& command);
 
  private:
   struct Impl;

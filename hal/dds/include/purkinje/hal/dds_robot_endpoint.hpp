@@ -36,6 +36,9 @@ class DdsRobotEndpoint {
   bool wait_for_command(std::uint64_t after_count, double timeout_s, ReceivedCommand& out) const;
   // Waits until a controller side matched both topics; false on timeout.
   bool wait_for_peer(double timeout_s) const;
+  // True when std_msgs/Empty arrived on gravity_suppression_topic within the last within_s
+  // (Baxter: 0.2 s, its 5 Hz threshold); `received` gets the count so far.
+  bool gravity_suppressed(double within_s, std::uint64_t* received = nullptr) const;
 
  private:
   struct Impl;

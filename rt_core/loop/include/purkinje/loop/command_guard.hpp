@@ -7,7 +7,9 @@
 // per tick from the torque of the previous tick, where the previous torque is the last
 // torque command when the last command was in torque mode and otherwise (after position
 // mode, or on the first tick) the measured joint torque, state.effort_nm. Position
-// commands are not rate limited: the backend's own position loop shapes them.
+// commands move each joint at most max_position_rate_rad_s[j] * period_s per tick from the
+// last position command (after torque mode, or on the first tick: from the measured
+// position), so no command, and no switch, asks the arm to jump.
 #pragma once
 
 #include <cstdint>
@@ -22,6 +24,8 @@ struct CommandGuardConfig {
   double max_torque_rate_nm_s = 0.0;
   // Refuse a torque beyond the hardware's effort limit (joints whose limit is 0 are unchecked).
   bool check_effort_limit = true;
+  // rad/s per joint; 0 leaves a joint unlimited. The app sets the URDF's <limit velocity>.
+  JointVector max_position_rate_rad_s{};
 };
 
 enum class CommandFault : std::uint8_t { kNone, kNonFinite, kOverEffort, kBadCommand };
@@ -33,7 +37,8 @@ class CommandGuard {
 
   // RT. Why the command must not be written; `reason` gets a string literal.
   CommandFault check(const JointCommand& command, const char*& reason) const noexcept;
-  // RT. Moves each torque at most max_torque_step_nm() from the previous tick's torque.
+  // RT. Moves each torque at most max_torque_step_nm() from the previous tick's torque, each
+  // position at most its max_position_rate_rad_s * period_s from the previous position.
   void limit_rate(JointCommand& command, const JointCommand& previous, const JointState& state) const noexcept;
 
   double max_torque_step_nm() const noexcept { return max_step_nm_; }
@@ -46,6 +51,7 @@ class CommandGuard {
   bool supports_position_ = false;
   bool supports_torque_ = false;
   double max_step_nm_ = 0.0;  // 0: no limit
+  JointVector max_position_step_rad_{};  // 0: no limit
 };
 
 }  // namespace purkinje

@@ -5,7 +5,8 @@
 // controller gives way to a fallback in the tick it faults, and every command passes the
 // CommandGuard (see command_guard.hpp for the torque-step bound) before HAL write.
 // Stale state (a read() that returns Status::stale) does not stop the loop: it suspends the
-// controller, holds, and resumes it bumplessly when fresh state returns.
+// controller and holds; when fresh state returns it holds where the arm then is until told
+// to resume (set_controller or a switch), so the arm never snaps to a reference that moved on.
 #pragma once
 
 #include <atomic>
@@ -102,6 +103,11 @@ class ControlLoop {
   // hold (present position, else zero torque) in that tick and the run stops with the fault.
   Status set_fallback(Controller* fallback) noexcept;
   Controller* fallback() const noexcept { return fallback_.load(std::memory_order_acquire); }
+  // Off-RT, between runs. With no fallback controller (or when it faults too), the loop's own
+  // hold takes over and the run goes on: POSITION at the measured pose of the faulting tick,
+  // the safest command a position-capable arm has. Fails when the HAL offers no position mode.
+  Status set_hold_fallback(bool enabled) noexcept;
+  bool hold_fallback() const noexcept { return hold_fallback_; }
 
   // Off-RT, from one thread at a time, also while another thread runs the loop; `next`
   // configured beforehand. At the start of the next tick `next` is activated from the
@@ -111,6 +117,10 @@ class ControlLoop {
   Status request_switch(Controller* next) noexcept;
   // Any thread. True until the loop has acted on the last request.
   bool switch_pending() const noexcept { return pending_.load(std::memory_order_acquire) != nullptr; }
+  // Loop thread, or between runs. True after a stale episode on a position-capable arm: fresh
+  // state returned and the loop holds the pose it found, the controller in charge suspended,
+  // until set_controller() or a switch says who goes on (the app re-approaches first).
+  bool awaiting_resume() const noexcept { return awaiting_resume_; }
   // Any thread. The controller in charge; null when the loop holds by itself. A controller
   // that is neither in charge, pending nor the fallback is never touched by the loop again,
   // so the non-RT side may clean it up or unload it.
@@ -131,8 +141,10 @@ class ControlLoop {
   // at the last good position when the HAL offers position mode, else zero torque (which on
   // a torque-only arm lets gravity act: such a robot needs its own command-timeout hold),
   // and nothing at all (kNone) before any state arrived. Pending switches wait. The first
-  // fresh read records kStateRestored and re-activates the controller from that state and
-  // the hold command, as at a switch.
+  // fresh read records kStateRestored; on a position-capable arm the loop then holds the
+  // present pose (awaiting_resume()) until a switch or set_controller() says who goes on;
+  // on a torque-only arm, and for the first state ever, the controller is re-activated from
+  // that state and the hold command, as at a switch.
   // Overrun fault (wall clock, see LoopConfig::overrun_fault_ticks): the controller in charge
   // is deactivated and the fallback, else the loop's hold, takes over; the run goes on.
   Status run_ticks(std::uint64_t ticks) noexcept;
@@ -164,7 +176,7 @@ class ControlLoop {
   Status control_tick(const JointState& state) noexcept;
   void hold_while_stale(const char* why) noexcept;
   void latch_estop(const JointVector* position_rad) noexcept;
-  void restore_from_stale() noexcept;
+  void restore_from_stale(const JointState& state) noexcept;
   void count_lateness(bool late) noexcept;
   void take_pending_switch(const JointState& state) noexcept;
   Status compute_command(const JointState& state, const JointReference& reference) noexcept;
@@ -201,6 +213,9 @@ class ControlLoop {
   std::uint64_t events_dropped_ = 0;
   LatestValue<LoopStatus> published_;
   bool have_state_ = false;
+  bool hold_fallback_ = false;
+  bool awaiting_resume_ = false;
+  bool stale_after_state_ = false;  // this stale episode began after a good state
   JointVector hold_position_rad_{};
   JointVector last_good_position_rad_{};  // of the last fresh read
   bool stale_ = false;
