@@ -3,7 +3,7 @@
 find_package(CycloneDDS REQUIRED)
 set(dds_env "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/dds/cyclonedds-loopback.xml")
 
-add_executable(purkinje_dds_tests test_dds_wire.cpp test_dds_hardware.cpp test_dds_partition.cpp)
+add_executable(purkinje_dds_tests test_dds_wire.cpp test_dds_hardware.cpp test_dds_partition.cpp test_dds_ros_graph.cpp)
 target_link_libraries(purkinje_dds_tests PRIVATE
   purkinje::hal_dds purkinje_hal_dds_wire_headers CycloneDDS::ddsc GTest::gtest_main)
 gtest_discover_tests(purkinje_dds_tests TEST_PREFIX "dds." PROPERTIES ENVIRONMENT "${dds_env}")

@@ -80,8 +80,15 @@ bool acquire_domain(std::uint32_t domain_id, const std::string& fragment, const 
   if (it == g_domains.end()) {
     const char* env = std::getenv("CYCLONEDDS_URI");
     const std::string config = (env != nullptr && *env != '\0' ? std::string(env) + "," : std::string()) + fragment;
-    const dds_entity_t domain = dds_create_domain(domain_id, config.c_str());
+    dds_entity_t domain = dds_create_domain(domain_id, config.c_str());
     if (domain == DDS_RETCODE_PRECONDITION_NOT_MET) return false;  // made before, without us
+    const std::size_t from = config.find("<Interfaces>"), to = config.find("</Interfaces>");
+    if (domain < 0 && from != std::string::npos && to != std::string::npos) {
+      // The user's Cyclone file names its interface already: that choice stands.
+      std::string without = config;
+      without.erase(from, to + std::strlen("</Interfaces>") - from);
+      domain = dds_create_domain(domain_id, without.c_str());
+    }
     checked(domain, (who + ": domain (ROS discovery settings)").c_str());
     it = g_domains.emplace(domain_id, CreatedDomain{domain, 0}).first;
   }
