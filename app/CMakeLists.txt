@@ -26,6 +26,8 @@ add_library(purkinje_app STATIC
   src/commands.cpp
   src/dds_config_file.cpp
   src/start_approach.cpp
+  src/run_safety.cpp
+  src/live_topics.cpp
   src/bench_dds.cpp
   src/bench_cerebellum.cpp
   src/controller_factory.cpp
@@ -44,7 +46,7 @@ target_include_directories(purkinje_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(purkinje_app PUBLIC
   purkinje::rt_core purkinje::json purkinje::sim_config purkinje::hal_dds purkinje_cerebellum_bench yaml-cpp)
 if(TARGET purkinje::sim_simbody)
-  target_sources(purkinje_app PRIVATE src/in_process_arm_simbody.cpp src/sim_commands.cpp src/bench_loop.cpp src/sim_robot.cpp)
+  target_sources(purkinje_app PRIVATE src/in_process_arm_simbody.cpp src/sim_commands.cpp src/bench_loop.cpp src/sim_robot.cpp src/sim_robot_state.cpp)
   target_link_libraries(purkinje_app PUBLIC purkinje::sim_simbody purkinje::dynamics_validation)
   target_compile_definitions(purkinje_app PUBLIC PURKINJE_WITH_SIM)
 else()

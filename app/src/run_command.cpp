@@ -27,7 +27,9 @@
 #include "purkinje/services/plugin_loader.hpp"
 #include "purkinje/services/rt_setup.hpp"
 #include "purkinje/services/telemetry_logger.hpp"
+#include "live_topics.hpp"
 #include "run_events.hpp"
+#include "run_safety.hpp"
 #include "run_summary.hpp"
 #include "start_approach.hpp"
 #include "task_config.hpp"
@@ -257,6 +259,7 @@ int run_task(const RunOptions& requested) {
   if (over_dds) {
     try {
       dds_file = load_dds_file(options.dds_file);
+      fit_to_loop(dds_file, 1.0 / task.sample_period_s, task.arm.gravity_compensation_in_torque_mode);
     } catch (const ConfigError& e) {
       return fail(kExitConfig, e.what());
     }
@@ -316,6 +319,7 @@ int run_task(const RunOptions& requested) {
   RunTotals totals;
   TaskControllers controllers;
   Controller* primary = nullptr;
+  if (use_hold_fallback(task, hardware, loop)) totals.fallback = kLoopHoldName;
   try {
     controllers = register_task_controllers(task, controller_name, factory, manager);
     primary = manager.find(controllers.registered.at(controller_name));
@@ -331,7 +335,7 @@ int run_task(const RunOptions& requested) {
         std::fprintf(stderr, "purkinje: warning: no fallback controller (a fault stops the run): %s\n", e.what());
       }
     }
-    loop.set_command_guard({task.max_torque_rate_nm_s, true});
+    loop.set_command_guard(command_bounds(task));
   } catch (const std::exception& e) {
     return fail(kExitConfig, e.what());
   }
@@ -428,18 +432,9 @@ int run_task(const RunOptions& requested) {
       } else if (!hardware.supports(CommandMode::kPosition)) {
         std::fprintf(stderr, "purkinje: warning: the robot offers no position mode: trials start where the arm is\n");
       } else {
-        JointState now;
-        hardware.read(now);
-        const double ramp_s = approach_ramp_s(now, start.position_rad, dds_file.approach.max_speed_rad_s);
-        StartApproach approach(start.position_rad, ramp_s);
-        approach.configure(config);
-        const Status set = loop.set_controller(&approach);
-        if (!set) throw std::runtime_error(std::string("start approach: ") + set.message);
-        const auto ticks =
-            static_cast<std::uint64_t>(std::ceil((ramp_s + dds_file.approach.settle_s) / task.sample_period_s));
-        std::fprintf(stderr, "purkinje: moving to the start pose (%.1f s ramp, %.1f s settle)\n", ramp_s,
-                     dds_file.approach.settle_s);
-        const Status moved = loop.run_ticks(ticks);
+        std::uint64_t ticks = 0;
+        const Status moved =
+            approach_pose(loop, hardware, config, start.position_rad, dds_file.approach, task.sample_period_s, ticks);
         if (!moved) {
           totals.faults.push_back({0, loop.ticks_done(), "stopped", "", "", moved.message});
           totals.error = std::string("start approach: ") + moved.message;
@@ -451,7 +446,10 @@ int run_task(const RunOptions& requested) {
         loop.reset_stats();
       }
     }
-    loop.set_observer(&observer);
+    std::unique_ptr<LiveTopics> live;
+    if (over_dds && !dds_file.dds.live_topic_prefix.empty())
+      live = std::make_unique<LiveTopics>(*dds, &observer, 1.0 / task.sample_period_s, dds_file.live_rate_hz);
+    loop.set_observer(live ? static_cast<TickObserver*>(live.get()) : &observer);
     const std::uint64_t overruns_at_start = loop.overruns();
     const std::uint64_t ticks_at_start = loop.ticks_done();
     events.set_first_tick(ticks_at_start);
@@ -472,6 +470,18 @@ int run_task(const RunOptions& requested) {
         const TrialPerturbations now = task.perturbations_for(trial);
         arm->begin_trial(now, trial == first_trial ? nullptr : &previous);
         previous = now;
+      }
+      if (over_dds && loop.awaiting_resume()) {
+        events.collect(manager, totals);
+        std::uint64_t approach_ticks = 0;
+        const Status moved = reapproach(loop, hardware, config, trajectory.sample(segments[trial], 0).position_rad,
+                                        dds_file.approach, task.sample_period_s, trial, totals, approach_ticks);
+        events.skip_ticks(approach_ticks);
+        if (!moved) {
+          totals.faults.push_back({trial, loop.ticks_done(), "stopped", "", "", moved.message});
+          totals.error = std::string("re-approach: ") + moved.message;
+          break;
+        }
       }
       reference.begin_trial(trial, loop.ticks_done());
       metrics.begin_trial();
@@ -498,7 +508,8 @@ int run_task(const RunOptions& requested) {
       }
       const TrialResult result = metrics.result();
       const std::string active = manager.active_name();
-      trials_csv->append(trial, active.empty() ? kLoopHoldName : active, result, loop.overruns() - overruns_before);
+      trials_csv->append(trial, active.empty() ? kLoopHoldName : active, result, loop.overruns() - overruns_before,
+                         trial_faults(totals, trial));
       totals.results.push_back(result);
       totals.segments.push_back(reference.segment_of(trial));
       totals.trials_completed = trial + 1;

@@ -23,6 +23,8 @@ class RunEventLog {
   std::uint64_t trial_of(std::uint64_t tick) const;
   // When trial 0 starts later than planned (after a start approach).
   void set_first_tick(std::uint64_t tick) noexcept { first_tick_ = tick; }
+  // Ticks run between trials (a re-approach): the trials after them start that much later.
+  void skip_ticks(std::uint64_t ticks) noexcept { first_tick_ += ticks; }
 
  private:
   std::uint64_t first_tick_;

@@ -18,6 +18,7 @@
 #include "purkinje/hal/dds_robot_endpoint.hpp"
 #include "purkinje/services/rt_setup.hpp"
 #include "purkinje/sim/simbody_arm.hpp"
+#include "sim_robot_state.hpp"
 
 namespace purkinje::app {
 
@@ -95,9 +96,12 @@ int sim_robot(const SimRobotOptions& options) {
   if (arm_config.joints != dds.dds.joint_names)
     return fail(2, options.dds_file + ": joint_names: expected the arm's joints (" + options.arm_file +
                        "), in its order");
-  if (dds.sim_robot.gravity_compensation)
-    arm_config.gravity_compensation_in_torque_mode = *dds.sim_robot.gravity_compensation;
+  // Baxter's compensation is the robot's, switched by the suppression topic: added below.
+  arm_config.gravity_compensation_in_torque_mode = false;
+  GravityCompensationSwitch gravity(dds.sim_robot.gravity_compensation.value_or(true));
   arm_config.control_period_s = 1.0 / dds.sim_robot.rate_hz;
+  // A state every `state_every` steps: Baxter publishes about 100 Hz while it steps at 1 kHz.
+  const auto state_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(dds.sim_robot.rate_hz / dds.dds.state_rate_hz)));
 
   std::unique_ptr<sim::SimbodyArm> arm;
   try {
@@ -135,9 +139,17 @@ int sim_robot(const SimRobotOptions& options) {
   sigaction(SIGINT, &sa, &previous_int);
   sigaction(SIGTERM, &sa, &previous_term);
 
-  std::fprintf(stderr, "purkinje: sim-robot: domain %u, %s -> %s, %.0f Hz, command timeout %.3g s, cyclone %s\n",
-               dds.dds.domain_id, dds.dds.state_topic.c_str(), dds.dds.command_topic.c_str(), dds.sim_robot.rate_hz,
-               dds.sim_robot.command_timeout_s, uri.empty() ? "defaults" : uri.c_str());
+  std::fprintf(stderr,
+               "purkinje: sim-robot: domain %u (%s), %s -> %s, %.0f Hz, state %.0f Hz (%zu joints), command timeout "
+               "%.3g s, gravity compensation %s, cyclone %s\n",
+               dds.dds.domain_id, dds.domain_source.c_str(), dds.dds.state_topic.c_str(), dds.dds.command_topic.c_str(),
+               dds.sim_robot.rate_hz, dds.sim_robot.rate_hz / static_cast<double>(state_every),
+               dds.sim_robot.published_joints.empty() ? dds.dds.joint_names.size() : dds.sim_robot.published_joints.size(),
+               dds.sim_robot.command_timeout_s, dds.sim_robot.gravity_compensation.value_or(true) ? "on (Baxter's)" : "off",
+               uri.empty() ? "defaults" : uri.c_str());
+  const auto publish_state = [&](const JointState& s) {
+    endpoint->publish(robot_state_message(s, dds.dds.joint_names, dds.sim_robot.published_joints, realtime_s()));
+  };
 
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / dds.sim_robot.rate_hz));
   const auto end_ticks = static_cast<std::uint64_t>(std::llround(options.seconds * dds.sim_robot.rate_hz));
@@ -151,11 +163,10 @@ int sim_robot(const SimRobotOptions& options) {
   std::chrono::steady_clock::time_point last_command;
   const auto timeout = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(dds.sim_robot.command_timeout_s));
-  std::uint64_t seen = 0, received = 0, rejected = 0, timeouts = 0, overruns = 0, ticks = 0;
+  std::uint64_t seen = 0, received = 0, rejected = 0, timeouts = 0, overruns = 0, ticks = 0, since_state = 0;
   int code = 0;
   try {
-    state.stamp_s = realtime_s();
-    endpoint->publish(state);
+    publish_state(state);
     std::int64_t deadline_ns = monotonic_ns();
     while (g_stop == 0 && (end_ticks == 0 || ticks < end_ticks)) {
       deadline_ns += period_ns;
@@ -191,14 +202,28 @@ int sim_robot(const SimRobotOptions& options) {
       } else {
         deadline_ns += (steps - 1) * period_ns;
       }
+      bool changed = false;
+      const bool compensate = gravity.update(endpoint->gravity_suppressed(GravityCompensationSwitch::kWindowS), changed);
+      if (changed)
+        std::fprintf(stderr, "purkinje: sim-robot: gravity compensation %s\n",
+                     compensate ? "back on (no suppression for 0.2 s)" : "suppressed");
       for (std::int64_t s = 0; s < steps; ++s) {
-        const Status written = arm->write(command);
+        JointCommand applied = command;
+        if (compensate && applied.mode == CommandMode::kTorque) {
+          const JointVector hold = arm->model().holding_torque_nm(state.position_rad);
+          for (std::size_t j = 0; j < applied.dof; ++j) applied.torque_nm[j] += hold[j];
+        }
+        const Status written = arm->write(applied);
         if (!written) throw std::runtime_error(std::string("simulated arm: ") + written.message);
         ++ticks;
+        if (s + 1 < steps) arm->read(state);
       }
       arm->read(state);
-      state.stamp_s = realtime_s();
-      endpoint->publish(state);
+      since_state += static_cast<std::uint64_t>(steps);
+      if (since_state >= state_every) {
+        publish_state(state);
+        since_state = 0;
+      }
     }
   } catch (const std::exception& e) {
     code = fail(1, std::string("sim-robot: ") + e.what());
@@ -207,10 +232,10 @@ int sim_robot(const SimRobotOptions& options) {
   sigaction(SIGTERM, &previous_term, nullptr);
   std::fprintf(stderr,
                "purkinje: sim-robot: %.1f s simulated, %llu commands (%llu rejected), %llu command timeouts, "
-               "%llu overruns\n",
+               "%llu overruns, %llu gravity suppressions\n",
                static_cast<double>(ticks) / dds.sim_robot.rate_hz, static_cast<unsigned long long>(received),
                static_cast<unsigned long long>(rejected), static_cast<unsigned long long>(timeouts),
-               static_cast<unsigned long long>(overruns));
+               static_cast<unsigned long long>(overruns), static_cast<unsigned long long>(gravity.suppressions()));
   return code;
 }
 

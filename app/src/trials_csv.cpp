@@ -14,13 +14,14 @@ namespace purkinje::app {
 
 namespace {
 
-constexpr std::size_t kColumns = 15;  // kTrialsCsvHeader's
+constexpr std::size_t kColumns = 16;  // kTrialsCsvHeader's
 constexpr std::size_t kMaeJointColumns = 6;
 
 std::vector<std::string> cells_of(const std::string& line) {
   std::vector<std::string> cells;
   std::istringstream in(line);
   for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();  // an empty last cell
   return cells;
 }
 
@@ -46,6 +47,7 @@ TrialsCsvRow parse_row(const std::string& line, bool& ok) {
   r.torque_rms_nm = number_cell(c[12], ok);
   row.overruns = static_cast<std::uint64_t>(number_cell(c[13], ok));
   r.tick_p99_us = number_cell(c[14], ok);
+  row.faults = c[15];
   return row;
 }
 
@@ -109,7 +111,7 @@ void TrialsCsv::write_whole(const std::string& text) {
 }
 
 void TrialsCsv::append(std::uint64_t trial, const std::string& controller, const TrialResult& r,
-                       std::uint64_t overruns) {
+                       std::uint64_t overruns, const std::string& faults) {
   std::string row = std::to_string(trial) + "," + task_ + "," + controller;
   const auto add = [&row](const char* format, double x) {
     char cell[40];
@@ -124,6 +126,8 @@ void TrialsCsv::append(std::uint64_t trial, const std::string& controller, const
   row += ',';
   row += std::to_string(overruns);
   add(",%.4g", r.tick_p99_us);
+  row += ',';
+  for (char c : faults) row += c == ',' || c == '\n' ? ' ' : c;  // one cell, one line
   write_whole(row + "\n");
 }
 

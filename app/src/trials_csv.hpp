@@ -14,7 +14,7 @@ namespace purkinje::app {
 
 inline constexpr const char* kTrialsCsvHeader =
     "trial,task,controller,mae_rad,mae_aligned_rad,mae_s0_rad,mae_s1_rad,mae_e0_rad,mae_e1_rad,mae_w0_rad,"
-    "mae_w1_rad,max_abs_err_rad,torque_rms_nm,overruns,tick_p99_us";
+    "mae_w1_rad,max_abs_err_rad,torque_rms_nm,overruns,tick_p99_us,faults";
 
 // A row read back (on resume: the trials before the checkpoint).
 struct TrialsCsvRow {
@@ -22,6 +22,7 @@ struct TrialsCsvRow {
   std::string controller;
   TrialResult result;
   std::uint64_t overruns = 0;
+  std::string faults;  // "kind>to" of each fault in the trial, ';'-separated (summary.json has the rest)
 };
 
 class TrialsCsv {
@@ -36,7 +37,9 @@ class TrialsCsv {
   TrialsCsv(const TrialsCsv&) = delete;
   TrialsCsv& operator=(const TrialsCsv&) = delete;
 
-  void append(std::uint64_t trial, const std::string& controller, const TrialResult& r, std::uint64_t overruns);
+  // `faults`: the trial's fallbacks and holds with their cause ("non_finite>loop-hold;...").
+  void append(std::uint64_t trial, const std::string& controller, const TrialResult& r, std::uint64_t overruns,
+              const std::string& faults = "");
   const std::string& path() const { return path_; }
   const std::vector<TrialsCsvRow>& kept_rows() const { return kept_; }
 

@@ -44,8 +44,8 @@ constexpr double kPeriodS = 0.002;  // the circle task's sample period
 std::string dds_config(const TempDir& dir, int domain_id, double wait_for_state_s = 10.0) {
   std::string text = read_text(kSource + "/config/dds/robot.yaml");
   auto set = [&text](const std::string& from, const std::string& to) { text.replace(text.find(from), from.size(), to); };
-  set("domain_id: 0", "domain_id: " + std::to_string(domain_id));
-  set("stale_after_ticks: 3", "stale_after_ticks: 250");
+  set("# domain_id: 0", "domain_id: " + std::to_string(domain_id));
+  set("# stale_after_ticks: 3", "stale_after_ticks: 250");
   set("wait_for_state_s: 10.0", "wait_for_state_s: " + std::to_string(wait_for_state_s));
   return dir.write("robot.yaml", text);
 }
@@ -232,11 +232,14 @@ TEST(DdsProgram, KillingTheRobotTriggersStaleStateAndRestartingItResumesControl)
   EXPECT_EQ(json_number(summary, "stale_episodes"), 1.0) << summary;
 
   const std::vector<Fault> faults = faults_of(summary);
-  ASSERT_EQ(faults.size(), 2u) << summary;
+  ASSERT_EQ(faults.size(), 3u) << summary;
   EXPECT_EQ(faults[0].kind, "stale_state");
   EXPECT_EQ(faults[0].what, "dds hardware: stale state");
   EXPECT_EQ(faults[1].kind, "state_restored");
   ASSERT_GT(faults[1].tick, faults[0].tick);
+  // The new robot starts at its own pose: held there, then the start ramp, then control.
+  EXPECT_EQ(faults[2].kind, "reapproach");
+  EXPECT_GT(faults[2].tick, faults[1].tick);
   // Every tick from the stale one to the restoring one was held.
   EXPECT_EQ(json_number(summary, "stale_ticks", "totals"), static_cast<double>(faults[1].tick - faults[0].tick));
 
@@ -249,6 +252,35 @@ TEST(DdsProgram, KillingTheRobotTriggersStaleStateAndRestartingItResumesControl)
   const std::string last_fresh = q.at(stale_tick - kStaleAfterTicks);
   for (std::uint64_t t = stale_tick - kStaleAfterTicks; t < stale_tick; ++t) EXPECT_EQ(q.at(t), last_fresh) << "tick " << t;
   EXPECT_NE(q.at(stale_tick - kStaleAfterTicks - 1), last_fresh);
+
+  // No position command outruns the guard: each joint steps at most 1.5 x its URDF velocity
+  // limit (s0..e1 1.5 rad/s, wrist 4 rad/s; the margin trajectories are allowed) per tick, and
+  // the hold at the restored state is where that state puts the arm. Columns: tick, time_s,
+  // compute_us, then 7 per group: q, qd, effort, q_ref, qd_ref, q_cmd, tau_cmd; cmd_mode.
+  const double limit_rad_s[7] = {1.5, 1.5, 1.5, 1.5, 4.0, 4.0, 4.0};
+  const auto rows = lines_of(read_text(out / "telemetry.csv"));
+  std::map<std::uint64_t, std::vector<double>> cmd_q, measured_q;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    std::istringstream in(rows[i]);
+    std::vector<double> cells;
+    std::string cell;
+    while (std::getline(in, cell, ',')) cells.push_back(cell == "position" ? 1.0 : cell == "torque" ? 2.0 : std::atof(cell.c_str()));
+    if (cells.size() < 3 + 7 * 7 + 1) continue;
+    const auto tick = static_cast<std::uint64_t>(cells[0]);
+    measured_q[tick].assign(cells.begin() + 3, cells.begin() + 10);
+    cmd_q[tick].assign(cells.begin() + 3 + 5 * 7, cells.begin() + 3 + 6 * 7);
+  }
+  std::size_t checked_steps = 0;
+  for (const auto& [tick, c] : cmd_q) {
+    const auto previous = cmd_q.find(tick - 1);
+    if (previous == cmd_q.end() || tick == faults[1].tick) continue;  // the restored hold: checked below
+    for (std::size_t j = 0; j < 7; ++j)
+      EXPECT_LE(std::abs(c[j] - previous->second[j]), 1.5 * limit_rad_s[j] * kPeriodS + 1e-9) << "tick " << tick << " joint " << j;
+    ++checked_steps;
+  }
+  EXPECT_GT(checked_steps, static_cast<std::size_t>(kTrials - 1) * 1000);
+  ASSERT_TRUE(measured_q.count(faults[1].tick));
+  for (std::size_t j = 0; j < 7; ++j) EXPECT_EQ(cmd_q.at(faults[1].tick)[j], measured_q.at(faults[1].tick)[j]) << j;
 
   // Control resumed: the last trial tracks within the factory controller's score on the real
   // arm (Table III, 0.077 rad), as an undisturbed run does (test_program.cpp).
@@ -275,7 +307,7 @@ TEST(DdsProgram, NoRobotOnTheDomainIsARecordedFault) {
 TEST(DdsProgram, BadDdsConfigIsOneLineNamingFileLineAndForm) {
   TempDir dir;
   std::string text = read_text(kSource + "/config/dds/robot.yaml");
-  text.replace(text.find("stale_after_ticks: 3"), 20, "stale_after_ticks: 0");
+  text.replace(text.find("# stale_after_ticks: 3"), 22, "stale_after_ticks: 0");
   const std::string config = dir.write("bad.yaml", text);
   int line = 0;
   {
@@ -302,7 +334,7 @@ TEST(DdsConfigFile, ShippedConfigIsTheRos2BaxterDefault) {
   EXPECT_EQ(f.dds.qos.reliability, hal::DdsQos::Reliability::kReliable);
   EXPECT_EQ(f.dds.qos.durability, hal::DdsQos::Durability::kVolatile);
   EXPECT_EQ(f.dds.qos.history_depth, 1);
-  EXPECT_EQ(f.dds.stale_after_ticks, 3u);
+  EXPECT_EQ(f.dds.stale_after_ticks, 3u);  // three 500 Hz state periods of a 500 Hz loop
   EXPECT_EQ(f.dds.position_mode_id, 1);  // baxter_core_msgs/JointCommand POSITION_MODE
   EXPECT_EQ(f.dds.torque_mode_id, 3);    // TORQUE_MODE
   EXPECT_TRUE(f.cyclonedds_uri.empty()) << "the loopback config applies only when asked for";

@@ -88,6 +88,8 @@ class ControlLoop {
   void set_reference(ReferenceSource* reference) noexcept { reference_ = reference; }
   void set_observer(TickObserver* observer) noexcept { observer_ = observer; }
   void set_telemetry(TelemetryRing* ring) noexcept { telemetry_ = ring; }
+  TickObserver* observer() const noexcept { return observer_; }
+  TelemetryRing* telemetry() const noexcept { return telemetry_; }
   // Off-RT, between runs: the controller is activated on the next tick from the
   // present state and the last command (bumpless). Fails if the HAL lacks its interface.
   Status set_controller(Controller* controller) noexcept;
