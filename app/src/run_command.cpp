@@ -319,13 +319,15 @@ int run_task(const RunOptions& requested) {
   RunTotals totals;
   TaskControllers controllers;
   Controller* primary = nullptr;
-  if (use_hold_fallback(task, hardware, loop)) totals.fallback = kLoopHoldName;
+  const bool hold_fallback = use_hold_fallback(task, hardware, loop);
+  if (hold_fallback) totals.fallback = kLoopHoldName;
   try {
     controllers = register_task_controllers(task, controller_name, factory, manager);
     primary = manager.find(controllers.registered.at(controller_name));
     const Status attached = loop.set_controller(primary);
     if (!attached) throw ConfigError(controller_name + ": " + attached.message);
-    if (const auto fallback = controllers.registered.find(task.fallback); fallback != controllers.registered.end()) {
+    if (const auto fallback = controllers.registered.find(task.fallback);
+        !hold_fallback && fallback != controllers.registered.end()) {
       try {
         manager.set_fallback(fallback->second);
         totals.fallback = fallback->second;

@@ -26,9 +26,8 @@ CommandGuardConfig command_bounds(const TaskConfig& task) {
   return bounds;
 }
 
-bool use_hold_fallback(TaskConfig& task, const HardwareInterface& hardware, ControlLoop& loop) {
+bool use_hold_fallback(const TaskConfig& task, const HardwareInterface& hardware, ControlLoop& loop) {
   if (task.fallback_given || !hardware.supports(CommandMode::kPosition)) return false;
-  task.fallback.clear();
   return loop.set_hold_fallback(true).is_ok();
 }
 

@@ -19,9 +19,9 @@ namespace purkinje::app {
 CommandGuardConfig command_bounds(const TaskConfig& task);
 
 // A task that names no fallback gets the safest one the arm offers: the loop's own POSITION
-// hold at the measured pose when it has position mode (then true, and task.fallback is
-// cleared), else the `hold` plugin (torque).
-bool use_hold_fallback(TaskConfig& task, const HardwareInterface& hardware, ControlLoop& loop);
+// hold at the measured pose when it has position mode (then true: the task's default `hold`
+// plugin is still loaded, for `ctl switch hold`, but is not the fallback), else `hold` (torque).
+bool use_hold_fallback(const TaskConfig& task, const HardwareInterface& hardware, ControlLoop& loop);
 
 // The position ramp from where the arm is to `target` (at most settings.max_speed_rad_s,
 // then settings.settle_s of hold), with StartApproach in charge of the loop. Returns the

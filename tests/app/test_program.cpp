@@ -48,7 +48,7 @@ TEST(Program, RunCircleWithThePositionBaselineWritesTheResults) {
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0],
             "trial,task,controller,mae_rad,mae_aligned_rad,mae_s0_rad,mae_s1_rad,mae_e0_rad,mae_e1_rad,mae_w0_rad,"
-            "mae_w1_rad,max_abs_err_rad,torque_rms_nm,overruns,tick_p99_us");
+            "mae_w1_rad,max_abs_err_rad,torque_rms_nm,overruns,tick_p99_us,faults");
   for (std::size_t i = 1; i < rows.size(); ++i) {
     std::vector<std::string> cells;
     std::istringstream in(rows[i]);

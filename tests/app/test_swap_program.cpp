@@ -129,7 +129,8 @@ TEST(SwapProgram, CtlSwitchesLoadsAndStopsARunningRun) {
   const auto status = run_program(ctl + "status", dir);
   EXPECT_EQ(status.exit_code, 0) << joined(status.err_lines);
   EXPECT_NE(status.out.find("\"active\":\"position\""), std::string::npos) << status.out;
-  EXPECT_NE(status.out.find("\"fallback\":\"hold\""), std::string::npos) << status.out;
+  // No fallback named: the safest one the arm offers, the loop's own position hold.
+  EXPECT_NE(status.out.find("\"fallback\":\"loop-hold\""), std::string::npos) << status.out;
 
   ASSERT_TRUE(run.wait_for_trials(1, 60.0)) << read_text(dir.path() / "run.log");
   const auto to_hold = run_program(ctl + "switch hold", dir);
@@ -184,8 +185,10 @@ TEST(SwapProgram, CtlSwitchesLoadsAndStopsARunningRun) {
 }
 
 // A plugin whose output turns NaN, scheduled by the task: the loop hands the arm to the fallback
-// (hold) in that tick, the run completes, and summary.json records both events.
-TEST(SwapProgram, APluginThatOutputsNanFallsBackToHold) {
+// in that tick (none named: the loop's own POSITION hold at the measured pose, not the torque
+// `hold` that let the arm sag), the run completes, summary.json records both events and the
+// trial's row in trials.csv names the fault.
+TEST(SwapProgram, APluginThatOutputsNanFallsBackToThePositionHold) {
   TempDir dir;
   const std::string task =
       circle_task(dir, "switches:\n  - {trial: 1, controller: " + kNanPlugin + "}\n");
@@ -202,8 +205,13 @@ TEST(SwapProgram, APluginThatOutputsNanFallsBackToHold) {
   EXPECT_EQ(events[1].kind, "non_finite");
   EXPECT_EQ(events[1].trial, 1u);
   EXPECT_EQ(events[1].from, "nan_torque");
-  EXPECT_EQ(events[1].to, "hold");
-  EXPECT_EQ(trial_controllers(out / "trials.csv"), (std::vector<std::string>{"position", "hold", "hold"}));
+  EXPECT_EQ(events[1].to, "loop-hold");
+  EXPECT_EQ(trial_controllers(out / "trials.csv"), (std::vector<std::string>{"position", "loop-hold", "loop-hold"}));
+  const std::vector<std::string> rows = lines_of(read_text(out / "trials.csv"));
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[2].substr(rows[2].rfind(',') + 1), "non_finite>loop-hold") << rows[2];
+  EXPECT_EQ(rows[1].back(), ',') << "no fault in trial 0: an empty cell";
+  EXPECT_EQ(rows[3].back(), ',') << "the hold went on, no new fault in trial 2";
 }
 
 TEST(SwapProgram, AScheduledSwitchToAnUnknownPluginIsAConfigErrorNamingTheLine) {

@@ -125,7 +125,7 @@ ControllerManager::Snapshot ControllerManager::snapshot() {
   drain_events_locked();
   Snapshot s;
   s.active = name_of_locked(loop_.active_controller());
-  s.fallback = name_of_locked(loop_.fallback());
+  s.fallback = loop_.fallback() == nullptr && loop_.hold_fallback() ? kLoopHoldName : name_of_locked(loop_.fallback());
   for (const Entry& e : entries_) s.loaded.push_back(e.name);
   s.switch_pending = loop_.switch_pending();
   s.loop_published = loop_.load_status(s.loop);
