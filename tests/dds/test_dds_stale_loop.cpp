@@ -196,5 +196,54 @@ TEST(DdsStaleLoop, BadSamplesAreDroppedCountedAndTheLoopHolds) {
   }
 }
 
+// The fallback over the wire: a torque controller whose output turns NaN. With no fallback
+// controller and the hold fallback on (the run's default on a position-capable arm), the robot
+// receives POSITION at the pose measured in the faulting tick, and Baxter's gravity
+// compensation, suppressed while torque flowed, is no longer suppressed: the arm stays up.
+TEST(DdsStaleLoop, AFaultHoldsTheMeasuredPoseInPositionModeAndLetsBaxtersCompensationBack) {
+  class NanAfter final : public Controller {
+   public:
+    const char* name() const noexcept override { return "nan_after"; }
+    CommandMode claimed_interface() const noexcept override { return CommandMode::kTorque; }
+    void configure(const ControllerConfig&) override {}
+    Status activate(const JointState&, const JointCommand&) noexcept override { return Status::ok(); }
+    Status update(const UpdateInput& in, JointCommand& cmd) noexcept override {
+      cmd.mode = CommandMode::kTorque;
+      cmd.dof = in.state->dof;
+      cmd.torque_nm.fill(0.0);
+      if (++updates > 200) cmd.torque_nm[2] = std::numeric_limits<double>::quiet_NaN();
+      return Status::ok();
+    }
+    void deactivate() noexcept override {}
+    void cleanup() override {}
+    int updates = 0;
+  } nan;
+  DdsConfig config = baxter_left_arm(163);
+  config.stale_after_ticks = 250;  // a loaded machine's stalls are not what this test is about
+  config.suppress_gravity_compensation = true;
+  DdsHardware hardware(config);
+  DdsRobotEndpoint robot(config);
+  ASSERT_TRUE(hardware.wait_for_peer(10.0) && robot.wait_for_peer(10.0));
+  robot.publish(joint_state_message(config, 1));
+  ASSERT_TRUE(eventually([&] { return hardware.counters().accepted == 1; }));
+  ControlLoop loop{hardware, {500.0, ClockMode::kWallClock, 0}};
+  ASSERT_TRUE(loop.set_hold_fallback(true));
+  ASSERT_TRUE(loop.set_controller(&nan));
+  ASSERT_TRUE(loop.run_ticks(200));  // 0.4 s of torque: suppression sent at 10 Hz
+  ASSERT_TRUE(eventually([&] { return robot.gravity_suppressed(0.2); }));
+  const Status status = loop.run_ticks(150);  // the fault at the 201st update; the run goes on
+  ASSERT_TRUE(status) << status.message;
+  EXPECT_EQ(loop.active_controller(), nullptr);
+  hal::ReceivedCommand received;
+  ASSERT_TRUE(robot_sees_mode(robot, hal::baxter_mode::kPosition, received));
+  for (std::size_t j = 0; j < 7; ++j) EXPECT_EQ(received.message.command[j], static_cast<double>(j) + 0.125) << j;
+  // Baxter's 5 Hz rule: no suppression for 0.2 s and its compensation is back.
+  ASSERT_TRUE(eventually([&] { return !robot.gravity_suppressed(0.2); }));
+  SwitchEvent e;
+  ASSERT_TRUE(loop.pop_event(e));
+  EXPECT_EQ(e.kind, SwitchKind::kNonFinite);
+  EXPECT_STREQ(e.to, kLoopHoldName);
+}
+
 }  // namespace
 }  // namespace purkinje::test
