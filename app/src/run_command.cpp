@@ -173,7 +173,11 @@ void record_dds(const DdsFile& file, const std::string& uri, const hal::DdsHardw
                          {"state_topic", c.state_topic},
                          {"command_topic", c.command_topic},
                          {"cyclonedds_uri", uri},
-                         {"stale_after_ticks", std::to_string(c.stale_after_ticks)}};
+                         {"stale_after_ticks", std::to_string(c.stale_after_ticks)},
+                         {"domain_source", file.domain_source},
+                         {"discovery_range", file.discovery_range},
+                         {"state_rate_hz", std::to_string(c.state_rate_hz)},
+                         {"suppress_gravity_compensation", c.suppress_gravity_compensation ? "true" : "false"}};
   const hal::DdsCounters n = dds.counters();
   totals.dds_counters = {{"accepted", n.accepted},
                          {"rejected_size", n.rejected_size},
@@ -186,7 +190,12 @@ void record_dds(const DdsFile& file, const std::string& uri, const hal::DdsHardw
                          {"commands_dropped", n.commands_dropped},
                          {"commands_published", n.commands_published},
                          {"commands_superseded", n.commands_superseded},
-                         {"publish_errors", n.publish_errors}};
+                         {"publish_errors", n.publish_errors},
+                         {"rejected_other_writer", n.rejected_other_writer},
+                         {"writer_changes", n.writer_changes},
+                         {"state_writers", n.state_writers},
+                         {"gravity_suppressions", n.gravity_suppressions},
+                         {"live_published", n.live_published}};
 }
 
 // The e-stop as summary.json records it: in the faults and the events, with its trial.

@@ -587,4 +587,24 @@ TEST(DdsConfigFile, DomainComesFromTheKeyElseRosDomainId) {
   EXPECT_EQ(app::load_dds_file(kSource + "/config/dds/robot.yaml").dds.domain_id, 0u);
 }
 
+// Two sim-robots on one domain publishing the same joints (the finding: both were accepted,
+// jumps of 0.3 rad). The run takes the first robot's state, refuses the second's, stops without
+// commanding further (exit 1) and says why in summary.json.
+TEST(DdsProgram, TwoRobotsOnOneDomainStopTheRunWithTheCause) {
+  TempDir dir;
+  const std::string config = dds_config(dir, 187);
+  ChildProcess first = start_robot(config, dir);
+  ChildProcess second(kProgram, {"sim-robot", "--config", config, "--seconds", "300", "--realtime"}, kSource,
+                      (dir.path() / "robot2.log").string());
+  ASSERT_TRUE(first.started() && second.started());
+  const fs::path out = dir.path() / "dds";
+  const auto r = purkinje::app::testing::run_program(run_args(config, out, 2, "none"), dir);
+  EXPECT_EQ(r.exit_code, 1) << joined(r.err_lines);
+  ASSERT_FALSE(r.err_lines.empty());
+  EXPECT_NE(r.err_lines.back().find("a second writer publishes the state topic"), std::string::npos) << joined(r.err_lines);
+  const std::string summary = read_text(out / "summary.json");
+  EXPECT_NE(summary.find("\"kind\": \"stopped\""), std::string::npos) << summary;
+  EXPECT_GE(json_number(summary, "rejected_other_writer"), 1.0) << summary;
+}
+
 }  // namespace

@@ -154,6 +154,9 @@ void DdsHardware::Impl::take_samples() {
         if (state_writer != 0) count(writer_changes);
         state_writer = writer;
         last_stamp_s = -std::numeric_limits<double>::infinity();  // a restarted robot's clock
+        // The owner is live from now: a second robot already publishing at start is caught
+        // by its next sample, not only once the loop first reads.
+        state_is_stale.store(false, std::memory_order_release);
       }
       const auto& sample = *static_cast<const sensor_msgs_msg_dds__JointState_*>(samples[k]);
       JointState state;

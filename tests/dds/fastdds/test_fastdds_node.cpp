@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -80,13 +81,22 @@ class FastDdsNode {
   explicit FastDdsNode(int domain) {
     dds::DomainParticipantQos qos;
     qos.name("purkinje_fastdds_test");
+    // For measuring only (docs/dds.md): a stock participant, Fast DDS's own defaults.
+    if (std::getenv("PURKINJE_FASTDDS_STOCK_PARTICIPANT") != nullptr) {
+      participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
+      publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+      subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+      return;
+    }
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     udp->interfaceWhiteList.emplace_back("127.0.0.1");
     qos.transport().user_transports.push_back(udp);
     qos.transport().use_builtin_transports = false;
     eprosima::fastrtps::rtps::Locator_t peer;
     eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
-    qos.wire_protocol().builtin.initialPeersList.push_back(peer);
+    // For measuring only: without it the node relies on Cyclone's announcements alone.
+    if (std::getenv("PURKINJE_FASTDDS_NO_INITIAL_PEER") == nullptr)
+      qos.wire_protocol().builtin.initialPeersList.push_back(peer);
     participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
