@@ -165,3 +165,9 @@ foreach(plugin cerebellar position hold)
   endif()
 endforeach()
 gtest_discover_tests(test_app_experiment TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 600)
+
+# The live-plot topics' RT side allocates nothing. Own executable: the allocation guard.
+add_executable(test_app_live test_live_topics.cpp)
+target_link_libraries(test_app_live PRIVATE purkinje::app purkinje_test_alloc_guard GTest::gtest_main)
+gtest_discover_tests(test_app_live TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/dds/cyclonedds-loopback.xml")
