@@ -27,6 +27,7 @@ add_library(purkinje_app STATIC
   src/dds_config_file.cpp
   src/start_approach.cpp
   src/run_safety.cpp
+  src/dds_run_record.cpp
   src/live_topics.cpp
   src/bench_dds.cpp
   src/bench_cerebellum.cpp

@@ -75,6 +75,24 @@ void read_ros_discovery(YamlMap& root, const hal::RosEnvironment& env, DdsFile& 
   f.discovery_range = hal::to_string(range);
 }
 
+// Baxter's gravity suppression, the ROS 2 nodes announced, the live-plot topics.
+void read_baxter_and_graph(YamlMap& root, DdsFile& f) {
+  hal::DdsConfig& c = f.dds;
+  if (root.has("suppress_gravity_compensation"))
+    f.suppress_gravity_compensation = root.flag("suppress_gravity_compensation", false);
+  c.gravity_suppression_topic = root.text("gravity_suppression_topic", c.gravity_suppression_topic);
+  c.gravity_suppression_rate_hz = root.number("gravity_suppression_rate_hz", c.gravity_suppression_rate_hz, 5.01, 1000.0);
+  c.node_namespace = root.text("node_namespace", c.node_namespace);
+  c.node_name = root.text("node_name", c.node_name);
+  c.robot_node_name = root.text("robot_node_name", c.robot_node_name);
+  c.live_topic_prefix = "rt/purkinje/";
+  if (std::optional<YamlMap> live = root.optional_map("live_topics")) {
+    c.live_topic_prefix = live->text("prefix", c.live_topic_prefix);
+    f.live_rate_hz = live->number("rate_hz", f.live_rate_hz, 0.1, 500.0);
+    live->reject_unknown_keys();
+  }
+}
+
 void read_qos(YamlMap& root, hal::DdsQos& qos) {
   std::optional<YamlMap> m = root.optional_map("qos");
   if (!m) return;
@@ -126,19 +144,7 @@ DdsFile load_dds_file(const std::string& path) {
   }
   // Provisional (a 500 Hz loop) until fit_to_loop knows the task's rate.
   c.stale_after_ticks = f.stale_after_ticks.value_or(hal::default_stale_after_ticks(c.state_rate_hz, 500.0));
-  if (root.has("suppress_gravity_compensation"))
-    f.suppress_gravity_compensation = root.flag("suppress_gravity_compensation", false);
-  c.gravity_suppression_topic = root.text("gravity_suppression_topic", c.gravity_suppression_topic);
-  c.gravity_suppression_rate_hz = root.number("gravity_suppression_rate_hz", c.gravity_suppression_rate_hz, 5.01, 1000.0);
-  c.node_namespace = root.text("node_namespace", c.node_namespace);
-  c.node_name = root.text("node_name", c.node_name);
-  c.robot_node_name = root.text("robot_node_name", c.robot_node_name);
-  c.live_topic_prefix = "rt/purkinje/";
-  if (std::optional<YamlMap> live = root.optional_map("live_topics")) {
-    c.live_topic_prefix = live->text("prefix", c.live_topic_prefix);
-    f.live_rate_hz = live->number("rate_hz", f.live_rate_hz, 0.1, 500.0);
-    live->reject_unknown_keys();
-  }
+  read_baxter_and_graph(root, f);
   f.wait_for_state_s = root.number("wait_for_state_s", f.wait_for_state_s, 0.0, 3600.0);
   c.modes = modes(root, "modes");
   c.position_mode_id = static_cast<std::int32_t>(root.integer("position_mode_id", c.position_mode_id, 0, 255));

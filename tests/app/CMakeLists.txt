@@ -90,7 +90,7 @@ gtest_discover_tests(test_app_resume TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PRO
 
 # `sim-robot` and `run --hal dds` as two processes over Cyclone on loopback, and the DDS
 # side's pieces. Each test has its own domain id; Cyclone is bound to lo.
-add_executable(test_app_dds test_dds_program.cpp)
+add_executable(test_app_dds test_dds_program.cpp test_dds_baxter.cpp)
 target_link_libraries(test_app_dds PRIVATE purkinje::app GTest::gtest_main)
 target_include_directories(test_app_dds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_app_dds PRIVATE

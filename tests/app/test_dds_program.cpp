@@ -18,10 +18,9 @@
 #include "child_process.hpp"
 #include "config_error.hpp"
 #include "dds_config_file.hpp"
+#include "dds_program_helpers.hpp"
 #include "program_runner.hpp"
 #include "sim_robot.hpp"
-#include "purkinje/hal/dds_hardware.hpp"
-#include "sim_robot_state.hpp"
 #include "start_approach.hpp"
 #include "temp_dir.hpp"
 
@@ -34,35 +33,15 @@ using purkinje::app::testing::read_text;
 using purkinje::app::testing::TempDir;
 using purkinje::app::testing::trials_column;
 namespace fs = std::filesystem;
+using purkinje::app::testing::dds_config;
+using purkinje::app::testing::json_number;
+using purkinje::app::testing::kPeriodS;
+using purkinje::app::testing::kProgram;
+using purkinje::app::testing::kSource;
+using purkinje::app::testing::run_args;
+using purkinje::app::testing::start_robot;
 namespace app = purkinje::app;
 namespace hal = purkinje::hal;
-
-const std::string kSource = PURKINJE_SOURCE_DIR;
-const std::string kProgram = PURKINJE_PROGRAM;
-constexpr double kPeriodS = 0.002;  // the circle task's sample period
-
-// The shipped robot.yaml with its own domain. Stale after 250 ticks (0.5 s): a loaded CI
-// machine may stall a process for tens of ms, which must not end a run that should finish.
-std::string dds_config(const TempDir& dir, int domain_id, double wait_for_state_s = 10.0) {
-  std::string text = read_text(kSource + "/config/dds/robot.yaml");
-  auto set = [&text](const std::string& from, const std::string& to) { text.replace(text.find(from), from.size(), to); };
-  set("# domain_id: 0", "domain_id: " + std::to_string(domain_id));
-  set("# stale_after_ticks: 3", "stale_after_ticks: 250");
-  set("wait_for_state_s: 10.0", "wait_for_state_s: " + std::to_string(wait_for_state_s));
-  return dir.write("robot.yaml", text);
-}
-
-ChildProcess start_robot(const std::string& config, const TempDir& dir) {
-  // --seconds bounds its life should the destructor's signals never arrive.
-  return ChildProcess(kProgram, {"sim-robot", "--config", config, "--seconds", "300", "--realtime"}, kSource,
-                      (dir.path() / "robot.log").string());
-}
-
-std::string run_args(const std::string& config, const fs::path& out, int trials, const std::string& telemetry) {
-  return "run config/tasks/circle.yaml --controller position --trials " + std::to_string(trials) +
-         " --hal dds --dds-config '" + config + "' --realtime --telemetry " + telemetry + " --out '" + out.string() +
-         "'";
-}
 
 // Mean over the trial's samples and s0..w1 of |qdot_des| (the task's velocity file).
 double mean_reference_speed_rad_s() {
@@ -75,15 +54,6 @@ double mean_reference_speed_rad_s() {
     for (int j = 0; j < 6 && row >> v; ++j, ++n) sum += std::abs(v);
   }
   return sum / static_cast<double>(n);
-}
-
-// The value of `"key": <number>` in summary.json, the first after `section`'s key.
-double json_number(const std::string& json, const std::string& key, const std::string& section = "") {
-  const std::size_t from = section.empty() ? 0 : json.find("\"" + section + "\": ");
-  if (from == std::string::npos) return std::nan("");
-  const std::size_t at = json.find("\"" + key + "\": ", from);
-  if (at == std::string::npos) return std::nan("");
-  return std::stod(json.substr(at + key.size() + 4));
 }
 
 // Two trials of the circle with the position controller, the arm in another process, score
@@ -460,131 +430,6 @@ TEST(StartApproach, RampReachesTheStartWithoutExceedingTheSpeedLimit) {
   EXPECT_LE(fastest_rad_s, max_speed_rad_s * (1.0 + 1e-9));
   EXPECT_EQ(command.position_rad[0], 0.5);
   EXPECT_EQ(command.position_rad[1], 0.0);
-}
-
-// sim-robot as Baxter: its own gravity and S1-spring compensation on torque commands, off
-// while std_msgs/Empty comes faster than 5 Hz. Zero torque then holds the arm (compensated)
-// or lets it fall (suppressed): S1 carries about 50 N m of the arm's weight at the start
-// pose against its 843 N m/rad spring, so uncompensated it sags by far more than 0.05 rad
-// within a second, and compensated it stays within 0.01 rad (the series spring's deflection
-// is held by the model torque).
-double s1_after_zero_torque(const std::string& config_path, bool suppress, double seconds) {
-  hal::DdsConfig config = app::load_dds_file(config_path).dds;
-  config.suppress_gravity_compensation = suppress;
-  config.live_topic_prefix.clear();
-  hal::DdsHardware hardware(config);
-  if (!hardware.wait_for_peer(30.0) || !hardware.wait_for_state(30.0)) return std::nan("");
-  purkinje::JointState state;
-  hardware.read(state);
-  const double start = state.position_rad[1];
-  purkinje::JointCommand zero;
-  zero.mode = purkinje::CommandMode::kTorque;
-  zero.dof = 7;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < until) {
-    hardware.write(zero);
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  hardware.read(state);
-  return state.position_rad[1] - start;
-}
-
-TEST(SimRobotGravity, ZeroTorqueHoldsWhileCompensatedAndFallsWhileSuppressed) {
-  TempDir dir;
-  const std::string config = dds_config(dir, 186);
-  ChildProcess robot = start_robot(config, dir);
-  ASSERT_TRUE(robot.started());
-  const double compensated_rad = s1_after_zero_torque(config, false, 1.0);
-  ASSERT_FALSE(std::isnan(compensated_rad)) << read_text(dir.path() / "robot.log");
-  EXPECT_LT(std::abs(compensated_rad), 0.01);
-  // The robot holds position 0.2 s after the last command: let it settle back before phase 2.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const double suppressed_rad = s1_after_zero_torque(config, true, 1.0);
-  EXPECT_GT(std::abs(suppressed_rad), 0.05) << read_text(dir.path() / "robot.log");
-  robot.signal(SIGTERM);
-  ASSERT_TRUE(robot.wait_exit(30.0).has_value());
-  const std::string log = read_text(dir.path() / "robot.log");
-  EXPECT_NE(log.find("gravity compensation suppressed"), std::string::npos) << log;
-  EXPECT_NE(log.find("1 gravity suppressions"), std::string::npos) << log;
-}
-
-TEST(SimRobotGravity, CompensationIsBackWithinBaxtersWindowWhenSuppressionStops) {
-  app::GravityCompensationSwitch on(true);
-  bool changed = false;
-  EXPECT_TRUE(on.update(false, changed));
-  EXPECT_FALSE(changed);
-  EXPECT_FALSE(on.update(true, changed));
-  EXPECT_TRUE(changed);
-  EXPECT_TRUE(on.update(false, changed));  // no suppression within kWindowS (0.2 s): back on
-  EXPECT_TRUE(changed);
-  EXPECT_EQ(on.suppressions(), 1u);
-  app::GravityCompensationSwitch off(false);
-  EXPECT_FALSE(off.update(false, changed));
-}
-
-// Baxter's joint_states: head, both arms and grippers in one message; the arm's joints carry
-// the measured state, the others stand at zero.
-TEST(SimRobotState, PublishesTheFullJointListWithTheArmsJointsMeasured) {
-  const app::DdsFile f = app::load_dds_file(kSource + "/config/dds/baxter.yaml");
-  ASSERT_GT(f.sim_robot.published_joints.size(), 14u);
-  purkinje::JointState state;
-  state.dof = 7;
-  for (std::size_t j = 0; j < 7; ++j) state.position_rad[j] = 0.1 * static_cast<double>(j + 1);
-  const hal::JointStateMessage m = app::robot_state_message(state, f.dds.joint_names, f.sim_robot.published_joints, 12.5);
-  EXPECT_EQ(m.name, f.sim_robot.published_joints);
-  EXPECT_EQ(m.stamp_sec, 12);
-  EXPECT_EQ(m.stamp_nanosec, 500'000'000u);
-  for (std::size_t i = 0; i < m.name.size(); ++i) {
-    const auto at = std::find(f.dds.joint_names.begin(), f.dds.joint_names.end(), m.name[i]);
-    const double expected = at == f.dds.joint_names.end() ? 0.0 : 0.1 * static_cast<double>(at - f.dds.joint_names.begin() + 1);
-    EXPECT_EQ(m.position[i], expected) << m.name[i];
-  }
-  EXPECT_EQ(f.dds.state_rate_hz, 100.0);
-}
-
-// 100 Hz state into a 500 Hz loop: 5 ticks between two states. The default stale rule is three
-// state periods (15 ticks); fewer than 6 would trip between every two states and is refused.
-TEST(DdsConfigFile, StaleAfterTicksFollowsTheStateRateAndARuleThatWouldTripIsRefused) {
-  TempDir dir;
-  app::DdsFile f = app::load_dds_file(kSource + "/config/dds/baxter.yaml");
-  app::fit_to_loop(f, 500.0, false);
-  EXPECT_EQ(f.dds.stale_after_ticks, 15u);
-  EXPECT_TRUE(f.dds.suppress_gravity_compensation);  // the arm file leaves gravity to the controller
-  app::fit_to_loop(f, 500.0, true);
-  EXPECT_FALSE(f.dds.suppress_gravity_compensation);
-
-  const std::string base = read_text(kSource + "/config/dds/baxter.yaml");
-  const std::string five = dir.write("five.yaml", base + "stale_after_ticks: 5\n");
-  app::DdsFile g = app::load_dds_file(five);
-  try {
-    app::fit_to_loop(g, 500.0, false);
-    FAIL() << "a stale rule shorter than a state period was accepted";
-  } catch (const app::ConfigError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(five + ":"), std::string::npos) << what;
-    EXPECT_NE(what.find("stale_after_ticks: expected at least 6"), std::string::npos) << what;
-  }
-  app::DdsFile six = app::load_dds_file(dir.write("six.yaml", base + "stale_after_ticks: 6\n"));
-  app::fit_to_loop(six, 500.0, false);
-  EXPECT_EQ(six.dds.stale_after_ticks, 6u);
-}
-
-// The config key wins over ROS_DOMAIN_ID; without it the variable is used, as rmw does.
-TEST(DdsConfigFile, DomainComesFromTheKeyElseRosDomainId) {
-  TempDir dir;
-  const std::string base = read_text(kSource + "/config/dds/robot.yaml");
-  const std::string keyed = dir.write("keyed.yaml", base + "domain_id: 17\n");
-  setenv("ROS_DOMAIN_ID", "42", 1);
-  const app::DdsFile from_env = app::load_dds_file(kSource + "/config/dds/robot.yaml");
-  const app::DdsFile from_key = app::load_dds_file(keyed);
-  setenv("ROS_DOMAIN_ID", "300", 1);
-  EXPECT_THROW(app::load_dds_file(kSource + "/config/dds/robot.yaml"), app::ConfigError);
-  unsetenv("ROS_DOMAIN_ID");
-  EXPECT_EQ(from_env.dds.domain_id, 42u);
-  EXPECT_EQ(from_env.domain_source, "ROS_DOMAIN_ID");
-  EXPECT_EQ(from_key.dds.domain_id, 17u);
-  EXPECT_EQ(from_key.domain_source, "config");
-  EXPECT_EQ(app::load_dds_file(kSource + "/config/dds/robot.yaml").dds.domain_id, 0u);
 }
 
 // Two sim-robots on one domain publishing the same joints (the finding: both were accepted,

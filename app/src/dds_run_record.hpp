@@ -1,0 +1,16 @@
+// The DDS part of summary.json: the settings in effect (domain and where it came from,
+// discovery, topics, Cyclone configuration, stale rule, state rate, gravity suppression) and
+// the backend's counters.
+#pragma once
+
+#include <string>
+
+#include "dds_config_file.hpp"
+#include "purkinje/hal/dds_hardware.hpp"
+#include "run_summary.hpp"
+
+namespace purkinje::app {
+
+void record_dds(const DdsFile& file, const std::string& uri, const hal::DdsHardware& dds, RunTotals& totals);
+
+}  // namespace purkinje::app
