@@ -1,12 +1,13 @@
 // sim-robot and the DDS file as a real Baxter makes them: its gravity compensation and the
 // suppression topic, the full joint list, a 100 Hz state and the stale rule that follows it,
-// the domain from ROS_DOMAIN_ID. Domain 186 is this file's.
+// the domain from ROS_DOMAIN_ID. Domains 185 and 186 are this file's.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <thread>
 
@@ -60,12 +61,26 @@ TEST(SimRobotGravity, ZeroTorqueHoldsWhileCompensatedAndFallsWhileSuppressed) {
   // The robot holds position 0.2 s after the last command: let it settle back before phase 2.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const double suppressed_rad = s1_after_zero_torque(config, true, 1.0);
+  std::fprintf(stderr, "s1 moved %.4f rad compensated, %.4f rad suppressed\n", compensated_rad, suppressed_rad);
   EXPECT_GT(std::abs(suppressed_rad), 0.05) << read_text(dir.path() / "robot.log");
   robot.signal(SIGTERM);
   ASSERT_TRUE(robot.wait_exit(30.0).has_value());
   const std::string log = read_text(dir.path() / "robot.log");
   EXPECT_NE(log.find("gravity compensation suppressed"), std::string::npos) << log;
   EXPECT_NE(log.find("1 gravity suppressions"), std::string::npos) << log;
+}
+
+// The control: the same zero torque on a robot without compensation (`gravity_compensation:
+// false`, the paper's simulation) falls as the suppressed one did.
+TEST(SimRobotGravity, WithoutTheRobotsCompensationZeroTorqueFalls) {
+  TempDir dir;
+  std::string text = read_text(dds_config(dir, 185));
+  text.replace(text.find("sim_robot:\n"), 11, "sim_robot:\n  gravity_compensation: false\n");
+  const std::string config = dir.write("robot.yaml", text);
+  ChildProcess robot = start_robot(config, dir);
+  ASSERT_TRUE(robot.started());
+  const double fallen_rad = s1_after_zero_torque(config, false, 1.0);
+  EXPECT_GT(std::abs(fallen_rad), 0.05) << read_text(dir.path() / "robot.log");
 }
 
 TEST(SimRobotGravity, CompensationIsBackWithinBaxtersWindowWhenSuppressionStops) {
