@@ -26,10 +26,12 @@ namespace hal = purkinje::hal;
 // sim-robot as Baxter: its own gravity and S1-spring compensation on torque commands, off
 // while std_msgs/Empty comes faster than 5 Hz. Zero torque then holds the arm (compensated)
 // or lets it fall (suppressed): S1 carries about 50 N m of the arm's weight at the start
-// pose against its 843 N m/rad spring, so uncompensated it sags by far more than 0.05 rad
-// within a second, and compensated it stays within 0.01 rad (the series spring's deflection
-// is held by the model torque).
-double s1_after_zero_torque(const std::string& config_path, bool suppress, double seconds) {
+// pose, so uncompensated it falls (0.17-0.20 rad in a second, measured), and compensated it
+// stays within 0.01 rad (the model torque holds the series spring's deflection).
+// Streams zero torque for `seconds`, or until S1 moved more than `stop_at_rad`; returns how far
+// it moved. A loaded machine may stall the stream past the robot's 0.2 s timeout (it then
+// holds position), so a fall is waited for, not timed.
+double s1_under_zero_torque(const std::string& config_path, bool suppress, double seconds, double stop_at_rad) {
   hal::DdsConfig config = app::load_dds_file(config_path).dds;
   config.suppress_gravity_compensation = suppress;
   config.live_topic_prefix.clear();
@@ -42,12 +44,14 @@ double s1_after_zero_torque(const std::string& config_path, bool suppress, doubl
   zero.mode = purkinje::CommandMode::kTorque;
   zero.dof = 7;
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < until) {
+  double moved = 0.0;
+  while (std::chrono::steady_clock::now() < until && std::abs(moved) <= stop_at_rad) {
     hardware.write(zero);
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    hardware.read(state);
+    moved = state.position_rad[1] - start;
   }
-  hardware.read(state);
-  return state.position_rad[1] - start;
+  return moved;
 }
 
 TEST(SimRobotGravity, ZeroTorqueHoldsWhileCompensatedAndFallsWhileSuppressed) {
@@ -55,12 +59,12 @@ TEST(SimRobotGravity, ZeroTorqueHoldsWhileCompensatedAndFallsWhileSuppressed) {
   const std::string config = dds_config(dir, 186);
   ChildProcess robot = start_robot(config, dir);
   ASSERT_TRUE(robot.started());
-  const double compensated_rad = s1_after_zero_torque(config, false, 1.0);
+  const double compensated_rad = s1_under_zero_torque(config, false, 1.0, 1.0);
   ASSERT_FALSE(std::isnan(compensated_rad)) << read_text(dir.path() / "robot.log");
   EXPECT_LT(std::abs(compensated_rad), 0.01);
   // The robot holds position 0.2 s after the last command: let it settle back before phase 2.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const double suppressed_rad = s1_after_zero_torque(config, true, 1.0);
+  const double suppressed_rad = s1_under_zero_torque(config, true, 20.0, 0.05);
   std::fprintf(stderr, "s1 moved %.4f rad compensated, %.4f rad suppressed\n", compensated_rad, suppressed_rad);
   EXPECT_GT(std::abs(suppressed_rad), 0.05) << read_text(dir.path() / "robot.log");
   robot.signal(SIGTERM);
@@ -79,7 +83,7 @@ TEST(SimRobotGravity, WithoutTheRobotsCompensationZeroTorqueFalls) {
   const std::string config = dir.write("robot.yaml", text);
   ChildProcess robot = start_robot(config, dir);
   ASSERT_TRUE(robot.started());
-  const double fallen_rad = s1_after_zero_torque(config, false, 1.0);
+  const double fallen_rad = s1_under_zero_torque(config, false, 20.0, 0.05);
   EXPECT_GT(std::abs(fallen_rad), 0.05) << read_text(dir.path() / "robot.log");
 }
 

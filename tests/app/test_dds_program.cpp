@@ -164,7 +164,8 @@ bool held_for(const fs::path& telemetry, std::size_t n) {
 // completes with both events recorded.
 TEST(DdsProgram, KillingTheRobotTriggersStaleStateAndRestartingItResumesControl) {
   constexpr std::uint64_t kStaleAfterTicks = 250;  // dds_config()'s
-  constexpr int kTrials = 5;
+  // Trials enough for a restarted robot to come up on a loaded machine while the run goes on.
+  constexpr int kTrials = 8;
   TempDir dir;
   const std::string config = dds_config(dir, 181);
   std::optional<ChildProcess> robot;

@@ -153,7 +153,8 @@ TEST(FastDdsNode, JoinsALiveRunLateAndDecodesStatesCommandsLiveTopicsAndTheGraph
   const std::string config = robot_yaml(dir, 200);
   ChildProcess robot = start({"sim-robot", "--config", config, "--seconds", "300", "--realtime"}, dir, "robot.log");
   const std::filesystem::path out = dir.path() / "run";
-  ChildProcess run = start({"run", "config/tasks/circle.yaml", "--controller", "position", "--trials", "4", "--hal", "dds",
+  // Long enough to outlast a slow discovery on a loaded machine; `ctl stop` ends it.
+  ChildProcess run = start({"run", "config/tasks/circle.yaml", "--controller", "position", "--trials", "1000", "--hal", "dds",
                             "--dds-config", config, "--realtime", "--telemetry", "none", "--out", out.string()},
                            dir, "run.log");
   ASSERT_TRUE(robot.started() && run.started());
@@ -220,6 +221,8 @@ TEST(FastDdsNode, JoinsALiveRunLateAndDecodesStatesCommandsLiveTopicsAndTheGraph
   EXPECT_GE(nodes["purkinje_sim_robot"].first, 2u);    // joint_command, suppress_gravity_compensation
   EXPECT_EQ(nodes["purkinje_sim_robot"].second, 1u);   // joint_states
 
+  ChildProcess stop = start({"ctl", "--run", out.string(), "stop"}, dir, "ctl.log");
+  EXPECT_EQ(stop.wait_exit(60.0), std::optional<int>(0)) << read_text(dir.path() / "ctl.log");
   const std::optional<int> code = run.wait_exit(120.0);
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 0) << read_text(dir.path() / "run.log");
