@@ -462,6 +462,11 @@ int run_task(const RunOptions& requested) {
           totals.error = std::string("re-approach: ") + moved.message;
           break;
         }
+        if (g_interrupted != 0 || manager.stop_requested()) {  // the approach took the stop request
+          totals.interrupted = true;
+          totals.stopped_by_request = g_interrupted == 0;
+          break;
+        }
       }
       reference.begin_trial(trial, loop.ticks_done());
       metrics.begin_trial();

@@ -205,7 +205,7 @@ TEST(DdsProgram, KillingTheRobotTriggersStaleStateAndRestartingItResumesControl)
   EXPECT_EQ(json_number(summary, "stale_episodes"), 1.0) << summary;
 
   const std::vector<Fault> faults = faults_of(summary);
-  ASSERT_EQ(faults.size(), 3u) << summary;
+  ASSERT_EQ(faults.size(), 3u) << summary << read_text(dir.path() / "robot2.log") << read_text(dir.path() / "run.log");
   EXPECT_EQ(faults[0].kind, "stale_state");
   EXPECT_EQ(faults[0].what, "dds hardware: stale state");
   EXPECT_EQ(faults[1].kind, "state_restored");
