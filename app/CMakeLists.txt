@@ -57,6 +57,9 @@ add_library(purkinje_app_run STATIC
   run/controller_factory.cpp
   run/run_events.cpp
   run/start_approach.cpp
+  run/run_safety.cpp
+  run/live_topics.cpp
+  run/dds_run_record.cpp
   run/checkpoint.cpp
   run/checkpoint_resume.cpp
   run/trials_csv.cpp
@@ -91,7 +94,8 @@ add_library(purkinje_app_tools STATIC
   tools/process_memory.cpp)
 target_link_libraries(purkinje_app_tools PUBLIC purkinje_app_run purkinje::cerebellum)
 if(TARGET purkinje::sim_simbody)
-  target_sources(purkinje_app_tools PRIVATE tools/sim_commands.cpp tools/bench_loop.cpp tools/sim_robot.cpp)
+  target_sources(purkinje_app_tools PRIVATE tools/sim_commands.cpp tools/bench_loop.cpp tools/sim_robot.cpp
+    tools/sim_robot_state.cpp)
   target_link_libraries(purkinje_app_tools PUBLIC purkinje::dynamics_validation)
 endif()
 

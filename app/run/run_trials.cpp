@@ -11,7 +11,7 @@
 #include "run/checkpoint_resume.hpp"
 #include "run/interrupt.hpp"
 #include "run/progress.hpp"
-#include "run/start_approach.hpp"
+#include "run/run_safety.hpp"
 #include "run/task_run.hpp"
 
 namespace purkinje::app {
@@ -59,7 +59,9 @@ void TaskRun::run_trials() {
   interrupt_ = std::make_unique<InterruptGuard>(loop_);
   std::unique_ptr<ControlChannel> channel = open_control_channel(manager_, loop_, out_dir_);
   if (hw_.over_dds()) approach_start_pose();
-  loop_.set_observer(&observer_);
+  if (hw_.over_dds() && !hw_.dds_file.dds.live_topic_prefix.empty())
+    live_ = std::make_unique<LiveTopics>(*hw_.dds, &observer_, 1.0 / in_.task.sample_period_s, hw_.dds_file.live_rate_hz);
+  loop_.set_observer(live_ ? static_cast<TickObserver*>(live_.get()) : &observer_);
   overruns_at_start_ = loop_.overruns();
   ticks_at_start_ = loop_.ticks_done();
   events_.set_first_tick(ticks_at_start_);
@@ -76,6 +78,8 @@ void TaskRun::run_trials() {
   totals_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   progress.finish();
   channel.reset();  // no request reaches the manager from here on
+  loop_.set_observer(&observer_);
+  live_.reset();
 }
 
 void TaskRun::apply_realtime() {
@@ -118,18 +122,9 @@ bool TaskRun::wait_for_dds_state() {
 }
 
 void TaskRun::move_to_start() {
-  const ApproachSettings& settings = hw_.dds_file.approach;
-  JointState now;
-  hw_.hardware->read(now);
-  const JointVector& start = in_.start().position_rad;
-  const double ramp_s = approach_ramp_s(now, start, settings.max_speed_rad_s);
-  StartApproach approach(start, ramp_s);
-  approach.configure(base_config_);
-  const Status set = loop_.set_controller(&approach);
-  if (!set) throw LoopError(std::string("start approach: ") + set.message);
-  const auto ticks = static_cast<std::uint64_t>(std::ceil((ramp_s + settings.settle_s) / in_.task.sample_period_s));
-  std::fprintf(stderr, "purkinje: moving to the start pose (%.1f s ramp, %.1f s settle)\n", ramp_s, settings.settle_s);
-  const Status moved = loop_.run_ticks(ticks);
+  std::uint64_t ticks = 0;
+  const Status moved = approach_pose(loop_, *hw_.hardware, base_config_, in_.start().position_rad,
+                                     hw_.dds_file.approach, in_.task.sample_period_s, ticks);
   if (!moved) {
     totals_.faults.push_back({0, loop_.ticks_done(), "stopped", "", "", moved.message});
     totals_.error = std::string("start approach: ") + moved.message;
@@ -147,6 +142,7 @@ bool TaskRun::run_trial(std::uint64_t trial, TrialPerturbations& previous, Progr
     totals_.interrupted = totals_.stopped_by_request = true;
     return false;
   }
+  if (hw_.over_dds() && loop_.awaiting_resume() && !reapproach_if_held(trial)) return false;
   begin_trial(trial, previous);
   const std::uint64_t overruns_before = loop_.overruns();
   const std::uint64_t ticks_before = loop_.ticks_done();
@@ -172,6 +168,28 @@ bool TaskRun::run_trial(std::uint64_t trial, TrialPerturbations& previous, Progr
   return true;
 }
 
+// After a stale episode the loop holds the pose it found: back to the trial's start, then the
+// controller that was in charge. False when the run ends there (a fault, Ctrl-C, `ctl stop`).
+bool TaskRun::reapproach_if_held(std::uint64_t trial) {
+  events_.collect(manager_, totals_);
+  std::uint64_t approach_ticks = 0;
+  const Status moved = reapproach(loop_, *hw_.hardware, base_config_,
+                                  in_.trajectory.sample(in_.segments[trial], 0).position_rad, hw_.dds_file.approach,
+                                  in_.task.sample_period_s, trial, totals_, approach_ticks);
+  events_.skip_ticks(approach_ticks);
+  if (!moved) {
+    totals_.faults.push_back({trial, loop_.ticks_done(), "stopped", "", "", moved.message});
+    totals_.error = std::string("re-approach: ") + moved.message;
+    return false;
+  }
+  if (interrupted() || manager_.stop_requested()) {  // the approach took the stop request
+    totals_.interrupted = true;
+    totals_.stopped_by_request = !interrupted();
+    return false;
+  }
+  return true;
+}
+
 // Off-RT, between trials: the arm's perturbations, the reference, the metrics, the telemetry
 // and a scheduled switch for this trial.
 void TaskRun::begin_trial(std::uint64_t trial, TrialPerturbations& previous) {
@@ -191,7 +209,8 @@ void TaskRun::begin_trial(std::uint64_t trial, TrialPerturbations& previous) {
 void TaskRun::score_trial(std::uint64_t trial, std::uint64_t overruns_before, Progress& progress) {
   const TrialResult result = metrics_.result();
   const std::string active = manager_.active_name();
-  trials_csv_->append(trial, active.empty() ? kLoopHoldName : active, result, loop_.overruns() - overruns_before);
+  trials_csv_->append(trial, active.empty() ? kLoopHoldName : active, result, loop_.overruns() - overruns_before,
+                      trial_faults(totals_, trial));
   totals_.results.push_back(result);
   totals_.segments.push_back(reference_.segment_of(trial));
   totals_.trials_completed = trial + 1;

@@ -8,6 +8,7 @@
 #include "purkinje/types/error.hpp"
 #include "run/checkpoint.hpp"
 #include "run/interrupt.hpp"
+#include "run/run_safety.hpp"
 #include "run/run_task.hpp"
 
 namespace purkinje::app {
@@ -54,6 +55,8 @@ TaskRun::~TaskRun() = default;
 // a switch only hands over.
 void TaskRun::register_controllers() {
   const TaskConfig& task = in_.task;
+  const bool hold_fallback = use_hold_fallback(task, *hw_.hardware, loop_);
+  if (hold_fallback) totals_.fallback = kLoopHoldName;
   try {
     register_controller(in_.controller_name, "");
     if (!task.fallback.empty()) {
@@ -70,8 +73,8 @@ void TaskRun::register_controllers() {
     primary_ = manager_.find(registered_.at(in_.controller_name));
     const Status attached = loop_.set_controller(primary_);
     if (!attached) throw ConfigError(in_.controller_name + ": " + attached.message);
-    set_fallback();
-    loop_.set_command_guard({task.max_torque_rate_nm_s, true});
+    if (!hold_fallback) set_fallback();
+    loop_.set_command_guard(command_bounds(task));
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {

@@ -24,6 +24,7 @@
 #include "purkinje/services/rt_setup.hpp"
 #include "purkinje/services/telemetry_logger.hpp"
 #include "run/controller_factory.hpp"
+#include "run/live_topics.hpp"
 #include "run/run_events.hpp"
 #include "run/run_hardware.hpp"
 #include "run/run_input.hpp"
@@ -79,13 +80,13 @@ class TaskRun {
   void approach_start_pose();
   bool wait_for_dds_state();
   void move_to_start();
+  bool reapproach_if_held(std::uint64_t trial);
   bool run_trial(std::uint64_t trial, TrialPerturbations& previous, Progress& progress);
   void begin_trial(std::uint64_t trial, TrialPerturbations& previous);
   void score_trial(std::uint64_t trial, std::uint64_t overruns_before, Progress& progress);
   void checkpoint(std::uint64_t trials_done);
   void collect_telemetry();
   void record_estop();
-  void record_dds();
   void write_summary();
   void plot();
   std::uint64_t run_ticks_now() const;
@@ -113,6 +114,7 @@ class TaskRun {
   std::unique_ptr<TelemetryLogger> logger_;
   RtReport rt_;
   std::unique_ptr<InterruptGuard> interrupt_;  // from the trials to the end of the wrap-up
+  std::unique_ptr<LiveTopics> live_;           // over DDS with live topics: wraps observer_
   std::uint64_t overruns_at_start_ = 0;
   std::uint64_t ticks_at_start_ = 0;
   std::int64_t tick_offset_ = 0;  // the whole run's ticks minus this process's loop's

@@ -61,6 +61,10 @@ void check_velocity_limits(const Trajectory& trajectory, const std::string& posi
 // simulator has no URDF reader: it checks nothing.
 void check_velocity_limits(const Trajectory& trajectory, const TaskConfig& task);
 
+// The task's URDF <limit velocity> per joint, in the task's joint order. Throws ConfigError
+// naming the arm file when the URDF cannot be read; empty in a build without the simulator.
+std::vector<double> velocity_limits_rad_s(const TaskConfig& task);
+
 // Min/max of desired q and qdot per joint over every sample of the task.
 ReferenceEnvelope reference_envelope(const Trajectory& trajectory);
 

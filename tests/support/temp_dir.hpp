@@ -1,4 +1,4 @@
-// A fresh folder under the system temp dir, removed at scope exit.
+// A fresh folder under the system temp dir, removed at scope exit; a file read whole.
 #pragma once
 
 #include <unistd.h>
@@ -6,6 +6,7 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace purkinje::app::testing {
@@ -37,5 +38,12 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+inline std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 }  // namespace purkinje::app::testing

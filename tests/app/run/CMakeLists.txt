@@ -74,6 +74,12 @@ endif()
 gtest_discover_tests(test_app_dds TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/dds/cyclonedds-loopback.xml" TIMEOUT 240)
 
+# The live-plot topics' RT side allocates nothing. Own executable: the allocation guard.
+add_executable(test_app_live test_live_topics.cpp)
+target_link_libraries(test_app_live PRIVATE purkinje::app purkinje_test_alloc_guard GTest::gtest_main)
+gtest_discover_tests(test_app_live TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/dds/cyclonedds-loopback.xml")
+
 # A plugin that outputs NaN after 100 updates, kept out of the real plugin directory.
 set(app_test_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
 add_library(purkinje_test_plugin_nan_torque MODULE nan_torque_plugin.cpp)
