@@ -156,48 +156,64 @@ bool held_for(const fs::path& telemetry, std::size_t n) {
 
 // The robot dies (SIGKILL: no DDS goodbye) during trial 1 or later. The controller side keeps
 // the last good state for stale_after_ticks - 1 reads; the next read is stale: the loop
-// suspends the controller and holds. A restarted robot's state resumes control, and the run
-// completes with both events recorded.
+// suspends the controller and holds. A restarted robot's state resumes control, after a
+// re-approach of the next trial's start, and the run records all three events.
+// Nothing here is timed: each step waits for the event before it (the run's trials.csv, the
+// held telemetry, the re-approached trial and one more), and `ctl stop` ends the run, so a
+// restart slowed by a loaded machine cannot outlast the run (a fixed trial count let it).
 TEST(DdsProgram, KillingTheRobotTriggersStaleStateAndRestartingItResumesControl) {
   constexpr std::uint64_t kStaleAfterTicks = 250;  // dds_config()'s
-  // Trials enough for a restarted robot to come up on a loaded machine while the run goes on.
-  constexpr int kTrials = 8;
   TempDir dir;
-  const std::string config = dds_config(dir, 181);
+  const std::string config = dds_config(dir, 181, 120.0);  // the first state: a bound only
   std::optional<ChildProcess> robot;
-  robot.emplace(kProgram, std::vector<std::string>{"sim-robot", "--config", config, "--seconds", "300", "--realtime"},
+  robot.emplace(kProgram, std::vector<std::string>{"sim-robot", "--config", config, "--seconds", "600", "--realtime"},
                 kSource, (dir.path() / "robot.log").string());
   ASSERT_TRUE(robot->started());
   const fs::path out = dir.path() / "dds";
-  std::vector<std::string> args = {"run", "config/tasks/circle.yaml", "--controller", "position", "--trials",
-                                   std::to_string(kTrials), "--hal", "dds", "--dds-config", config, "--realtime",
-                                   "--telemetry", "all", "--out", out.string()};
+  // Trials enough to outlast any restart; `ctl stop` ends the run once control is back.
+  std::vector<std::string> args = {"run", "config/tasks/circle.yaml", "--controller", "position", "--trials", "1000",
+                                   "--hal", "dds", "--dds-config", config, "--realtime", "--telemetry", "all",
+                                   "--out", out.string()};
   ChildProcess controller(kProgram, args, kSource, (dir.path() / "run.log").string());
   ASSERT_TRUE(controller.started());
 
   // Bounds only decide failure: the approach takes about 4 s, a trial 2 s.
   auto eventually = [&](auto predicate) {
-    for (int i = 0; i < 1200; ++i) {
+    for (int i = 0; i < 2400; ++i) {
       if (predicate()) return true;
       if (controller.wait_exit(0.0)) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     return false;
   };
-  ASSERT_TRUE(eventually([&] { return fs::exists(out / "trials.csv") && lines_of(read_text(out / "trials.csv")).size() >= 2; }))
+  const auto rows = [&] { return lines_of(read_text(out / "trials.csv")); };
+  ASSERT_TRUE(eventually([&] { return rows().size() >= 2; }))
       << read_text(dir.path() / "run.log") << read_text(dir.path() / "robot.log");
   robot->signal(SIGKILL);
   ASSERT_EQ(robot->wait_exit(30.0), std::optional<int>(128 + SIGKILL));
   ASSERT_TRUE(eventually([&] { return held_for(out / "telemetry.csv", kStaleAfterTicks + 10); }))
       << "the loop stopped ticking or kept getting fresh state\n" << read_text(dir.path() / "run.log");
-  robot.emplace(kProgram, std::vector<std::string>{"sim-robot", "--config", config, "--seconds", "300", "--realtime"},
+  robot.emplace(kProgram, std::vector<std::string>{"sim-robot", "--config", config, "--seconds", "600", "--realtime"},
                 kSource, (dir.path() / "robot2.log").string());
+  // The trial re-approached (its faults cell says so) and one more after it, under control.
+  const auto reapproached_then_one_more = [&] {
+    const std::vector<std::string> r = rows();
+    for (std::size_t i = 1; i + 1 < r.size(); ++i)
+      if (r[i].find("reapproach>position") != std::string::npos) return true;
+    return false;
+  };
+  ASSERT_TRUE(eventually(reapproached_then_one_more))
+      << read_text(out / "trials.csv") << read_text(dir.path() / "robot2.log") << read_text(dir.path() / "run.log");
+  ChildProcess stop(kProgram, {"ctl", "--run", out.string(), "stop"}, kSource, (dir.path() / "ctl.log").string());
+  EXPECT_EQ(stop.wait_exit(60.0), std::optional<int>(0)) << read_text(dir.path() / "ctl.log");
 
   const std::optional<int> code = controller.wait_exit(120.0);
   ASSERT_TRUE(code.has_value()) << "the run never finished";
   EXPECT_EQ(*code, 0) << read_text(dir.path() / "run.log");
   const std::string summary = read_text(out / "summary.json");
-  EXPECT_EQ(json_number(summary, "trials", "totals"), static_cast<double>(kTrials)) << summary;
+  const std::vector<double> mae = trials_column(out / "trials.csv", "mae_rad");
+  ASSERT_GE(mae.size(), 4u) << read_text(out / "trials.csv");  // trial 0, the kill, the re-approach, one more
+  EXPECT_EQ(json_number(summary, "trials", "totals"), static_cast<double>(mae.size())) << summary;
   EXPECT_EQ(json_number(summary, "stale_episodes"), 1.0) << summary;
 
   const std::vector<Fault> faults = faults_of(summary);
@@ -227,10 +243,10 @@ TEST(DdsProgram, KillingTheRobotTriggersStaleStateAndRestartingItResumesControl)
   // the hold at the restored state is where that state puts the arm. Columns: tick, time_s,
   // compute_us, then 7 per group: q, qd, effort, q_ref, qd_ref, q_cmd, tau_cmd; cmd_mode.
   const double limit_rad_s[7] = {1.5, 1.5, 1.5, 1.5, 4.0, 4.0, 4.0};
-  const auto rows = lines_of(read_text(out / "telemetry.csv"));
+  const auto telemetry = lines_of(read_text(out / "telemetry.csv"));
   std::map<std::uint64_t, std::vector<double>> cmd_q, measured_q;
-  for (std::size_t i = 1; i < rows.size(); ++i) {
-    std::istringstream in(rows[i]);
+  for (std::size_t i = 1; i < telemetry.size(); ++i) {
+    std::istringstream in(telemetry[i]);
     std::vector<double> cells;
     std::string cell;
     while (std::getline(in, cell, ',')) cells.push_back(cell == "position" ? 1.0 : cell == "torque" ? 2.0 : std::atof(cell.c_str()));
@@ -247,14 +263,12 @@ TEST(DdsProgram, KillingTheRobotTriggersStaleStateAndRestartingItResumesControl)
       EXPECT_LE(std::abs(c[j] - previous->second[j]), 1.5 * limit_rad_s[j] * kPeriodS + 1e-9) << "tick " << tick << " joint " << j;
     ++checked_steps;
   }
-  EXPECT_GT(checked_steps, static_cast<std::size_t>(kTrials - 1) * 1000);
+  EXPECT_GT(checked_steps, (mae.size() - 1) * 1000);
   ASSERT_TRUE(measured_q.count(faults[1].tick));
   for (std::size_t j = 0; j < 7; ++j) EXPECT_EQ(cmd_q.at(faults[1].tick)[j], measured_q.at(faults[1].tick)[j]) << j;
 
   // Control resumed: the last trial tracks within the factory controller's score on the real
   // arm (Table III, 0.077 rad), as an undisturbed run does (test_run_command.cpp).
-  const std::vector<double> mae = trials_column(out / "trials.csv", "mae_rad");
-  ASSERT_EQ(mae.size(), static_cast<std::size_t>(kTrials));
   EXPECT_LT(mae.back(), 0.077) << read_text(out / "trials.csv");
 }
 
@@ -331,7 +345,9 @@ TEST(StartApproach, RampReachesTheStartWithoutExceedingTheSpeedLimit) {
 
 // Two sim-robots on one domain publishing the same joints (the finding: both were accepted,
 // jumps of 0.3 rad). The run takes the first robot's state, refuses the second's, stops without
-// commanding further (exit 1) and says why in summary.json.
+// commanding further (exit 1) and says why in summary.json. The run starts once both robots
+// serve the topic (their logs say so): a second robot slow to start on a loaded machine would
+// otherwise miss a two-trial run.
 TEST(DdsProgram, TwoRobotsOnOneDomainStopTheRunWithTheCause) {
   TempDir dir;
   const std::string config = dds_config(dir, 187);
@@ -339,6 +355,13 @@ TEST(DdsProgram, TwoRobotsOnOneDomainStopTheRunWithTheCause) {
   ChildProcess second(kProgram, {"sim-robot", "--config", config, "--seconds", "300", "--realtime"}, kSource,
                       (dir.path() / "robot2.log").string());
   ASSERT_TRUE(first.started() && second.started());
+  const auto serving = [&](const std::string& log) {
+    return read_text(dir.path() / log).find("purkinje: sim-robot: domain") != std::string::npos;
+  };
+  for (int i = 0; i < 1200 && !(serving("robot.log") && serving("robot2.log")); ++i)  // a bound only
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(serving("robot.log") && serving("robot2.log"))
+      << read_text(dir.path() / "robot.log") << read_text(dir.path() / "robot2.log");
   const fs::path out = dir.path() / "dds";
   const auto r = purkinje::app::testing::run_program(run_args(config, out, 2, "none"), dir);
   EXPECT_EQ(r.exit_code, 1) << joined(r.err_lines);
