@@ -29,6 +29,7 @@ RunHardware open_dds_robot(const RunInput& in) {
   hw.kind = "dds";
   hw.dds_file = load_dds_file(in.options.dds_file);
   const TaskConfig& task = in.task;
+  fit_to_loop(hw.dds_file, 1.0 / task.sample_period_s, task.arm.gravity_compensation_in_torque_mode);
   if (!task.perturbations.empty())
     throw ConfigError(task.perturbations.front().origin +
                       ": perturbations: expected none with --hal dds (they act on the simulated arm; "

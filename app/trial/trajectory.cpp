@@ -140,19 +140,22 @@ void check_velocity_limits(const Trajectory& trajectory, const std::string& posi
 }
 
 void check_velocity_limits(const Trajectory& trajectory, const TaskConfig& task) {
-#ifdef PURKINJE_WITH_SIM
+  check_velocity_limits(trajectory, task.position_path, task.arm.joints, velocity_limits_rad_s(task));
+}
+
+std::vector<double> velocity_limits_rad_s(const TaskConfig& task) {
   std::vector<double> limits;
+#ifdef PURKINJE_WITH_SIM
   try {
     for (const sim::ChainJoint& j : sim::load_urdf_chain(task.arm.urdf_path, task.arm.base_link, task.arm.joints).joints)
       limits.push_back(j.velocity_rad_s);
   } catch (const UrdfError& e) {
     throw ConfigError(task.arm_file + ": " + e.what());
   }
-  check_velocity_limits(trajectory, task.position_path, task.arm.joints, limits);
 #else
-  (void)trajectory;
   (void)task;
 #endif
+  return limits;
 }
 
 ReferenceEnvelope reference_envelope(const Trajectory& trajectory) {

@@ -1,6 +1,6 @@
 // The loop over the DDS backend when the robot goes quiet: no state yet, then state, then
 // none for stale_after_ticks reads, then state again. The loop holds (the robot sees the
-// hold on the wire) and resumes, and the run never stops.
+// hold on the wire), holds the returned pose until told to resume, and never stops.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -72,7 +72,7 @@ struct LoopOverDds {
   ControlLoop loop{hardware, {500.0, ClockMode::kWallClock, 0}};
 };
 
-TEST(DdsStaleLoop, HoldsOnTheWireWhileStateIsStaleAndResumesWhenItReturns) {
+TEST(DdsStaleLoop, HoldsOnTheWireWhileStaleThenHoldsTheReturnedPoseUntilResumed) {
   LoopOverDds s(162);  // 160 is dds.alloc's
   ASSERT_TRUE(s.ready());
   auto& [config, hardware, robot, controller, loop] = s;
@@ -105,15 +105,29 @@ TEST(DdsStaleLoop, HoldsOnTheWireWhileStateIsStaleAndResumesWhenItReturns) {
   for (std::size_t j = 0; j < 7; ++j) EXPECT_EQ(received.message.command[j], static_cast<double>(j) + 0.125) << j;
   EXPECT_EQ(received.message.names, config.joint_names);
 
-  robot.publish(joint_state_message(config, 2));
+  // State returns with the arm 0.5 rad further on every joint (a robot restarted or moved by
+  // hand): the loop holds there, on the wire, and the controller waits until told.
+  hal::JointStateMessage moved = joint_state_message(config, 2);
+  for (double& q : moved.position) q += 0.5;
+  robot.publish(moved);
   ASSERT_TRUE(eventually([&] { return hardware.counters().accepted == 2; }));
   ASSERT_TRUE(loop.run_ticks(1));
   EXPECT_FALSE(loop.state_stale());
+  EXPECT_TRUE(loop.awaiting_resume());
+  EXPECT_EQ(controller.activations, 1);
+  ASSERT_TRUE(eventually([&] {
+    return robot.latest_command(received) && received.message.mode == hal::baxter_mode::kPosition &&
+           received.message.command.size() == 7 && received.message.command[0] == 0.625;
+  }));
+  for (std::size_t j = 0; j < 7; ++j) EXPECT_EQ(received.message.command[j], static_cast<double>(j) + 0.625) << j;
+
+  ASSERT_TRUE(loop.set_controller(&controller));
+  ASSERT_TRUE(loop.run_ticks(1));
   EXPECT_EQ(controller.activations, 2);
   EXPECT_EQ(controller.activated_at_stamp_s, 2.0);  // re-activated from the returned state
   ASSERT_TRUE(robot_sees_mode(robot, hal::baxter_mode::kTorque, received));
 
-  EXPECT_EQ(loop.ticks_done(), 7u);
+  EXPECT_EQ(loop.ticks_done(), 8u);
   EXPECT_EQ(loop.stale_ticks(), 3u);
   std::vector<SwitchEvent> events;
   SwitchEvent e;
@@ -180,6 +194,55 @@ TEST(DdsStaleLoop, BadSamplesAreDroppedCountedAndTheLoopHolds) {
     EXPECT_TRUE(std::isfinite(received.message.command[j])) << j;
     EXPECT_EQ(received.message.command[j], static_cast<double>(j) + 0.125) << j;
   }
+}
+
+// The fallback over the wire: a torque controller whose output turns NaN. With no fallback
+// controller and the hold fallback on (the run's default on a position-capable arm), the robot
+// receives POSITION at the pose measured in the faulting tick, and Baxter's gravity
+// compensation, suppressed while torque flowed, is no longer suppressed: the arm stays up.
+TEST(DdsStaleLoop, AFaultHoldsTheMeasuredPoseInPositionModeAndLetsBaxtersCompensationBack) {
+  class NanAfter final : public Controller {
+   public:
+    const char* name() const noexcept override { return "nan_after"; }
+    CommandMode claimed_interface() const noexcept override { return CommandMode::kTorque; }
+    void configure(const ControllerConfig&) override {}
+    Status activate(const JointState&, const JointCommand&) noexcept override { return Status::ok(); }
+    Status update(const UpdateInput& in, JointCommand& cmd) noexcept override {
+      cmd.mode = CommandMode::kTorque;
+      cmd.dof = in.state->dof;
+      cmd.torque_nm.fill(0.0);
+      if (++updates > 200) cmd.torque_nm[2] = std::numeric_limits<double>::quiet_NaN();
+      return Status::ok();
+    }
+    void deactivate() noexcept override {}
+    void cleanup() override {}
+    int updates = 0;
+  } nan;
+  DdsConfig config = baxter_left_arm(163);
+  config.stale_after_ticks = 250;  // a loaded machine's stalls are not what this test is about
+  config.suppress_gravity_compensation = true;
+  DdsHardware hardware(config);
+  DdsRobotEndpoint robot(config);
+  ASSERT_TRUE(hardware.wait_for_peer(10.0) && robot.wait_for_peer(10.0));
+  robot.publish(joint_state_message(config, 1));
+  ASSERT_TRUE(eventually([&] { return hardware.counters().accepted == 1; }));
+  ControlLoop loop{hardware, {500.0, ClockMode::kWallClock, 0}};
+  ASSERT_TRUE(loop.set_hold_fallback(true));
+  ASSERT_TRUE(loop.set_controller(&nan));
+  ASSERT_TRUE(loop.run_ticks(200));  // 0.4 s of torque: suppression sent at 10 Hz
+  ASSERT_TRUE(eventually([&] { return robot.gravity_suppressed(0.2); }));
+  const Status status = loop.run_ticks(150);  // the fault at the 201st update; the run goes on
+  ASSERT_TRUE(status) << status.message;
+  EXPECT_EQ(loop.active_controller(), nullptr);
+  hal::ReceivedCommand received;
+  ASSERT_TRUE(robot_sees_mode(robot, hal::baxter_mode::kPosition, received));
+  for (std::size_t j = 0; j < 7; ++j) EXPECT_EQ(received.message.command[j], static_cast<double>(j) + 0.125) << j;
+  // Baxter's 5 Hz rule: no suppression for 0.2 s and its compensation is back.
+  ASSERT_TRUE(eventually([&] { return !robot.gravity_suppressed(0.2); }));
+  SwitchEvent e;
+  ASSERT_TRUE(loop.pop_event(e));
+  EXPECT_EQ(e.kind, SwitchKind::kNonFinite);
+  EXPECT_STREQ(e.to, kLoopHoldName);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // `purkinje sim-robot` and `purkinje run --hal dds` as two processes on loopback, and the
-// pieces of the program's DDS side. Every test has its own domain id (180..189) and runs
+// start approach. Every test has its own domain id (180..189) and runs
 // with CYCLONEDDS_URI set to config/dds/cyclonedds-loopback.xml (see CMakeLists.txt).
 #include <gtest/gtest.h>
 
@@ -16,12 +16,10 @@
 #include <vector>
 
 #include "child_process.hpp"
-#include "config/dds_config_file.hpp"
+#include "dds_program_helpers.hpp"
 #include "program_runner.hpp"
-#include "purkinje/types/error.hpp"
 #include "run/start_approach.hpp"
 #include "temp_dir.hpp"
-#include "tools/sim_robot.hpp"
 
 namespace {
 
@@ -32,35 +30,14 @@ using purkinje::app::testing::read_text;
 using purkinje::app::testing::TempDir;
 using purkinje::app::testing::trials_column;
 namespace fs = std::filesystem;
+using purkinje::app::testing::dds_config;
+using purkinje::app::testing::json_number;
+using purkinje::app::testing::kPeriodS;
+using purkinje::app::testing::kProgram;
+using purkinje::app::testing::kSource;
+using purkinje::app::testing::run_args;
+using purkinje::app::testing::start_robot;
 namespace app = purkinje::app;
-namespace hal = purkinje::hal;
-
-const std::string kSource = PURKINJE_SOURCE_DIR;
-const std::string kProgram = PURKINJE_PROGRAM;
-constexpr double kPeriodS = 0.002;  // the circle task's sample period
-
-// The shipped robot.yaml with its own domain. Stale after 250 ticks (0.5 s): a loaded CI
-// machine may stall a process for tens of ms, which must not end a run that should finish.
-std::string dds_config(const TempDir& dir, int domain_id, double wait_for_state_s = 10.0) {
-  std::string text = read_text(kSource + "/config/dds/robot.yaml");
-  auto set = [&text](const std::string& from, const std::string& to) { text.replace(text.find(from), from.size(), to); };
-  set("domain_id: 0", "domain_id: " + std::to_string(domain_id));
-  set("stale_after_ticks: 3", "stale_after_ticks: 250");
-  set("wait_for_state_s: 10.0", "wait_for_state_s: " + std::to_string(wait_for_state_s));
-  return dir.write("robot.yaml", text);
-}
-
-ChildProcess start_robot(const std::string& config, const TempDir& dir) {
-  // --seconds bounds its life should the destructor's signals never arrive.
-  return ChildProcess(kProgram, {"sim-robot", "--config", config, "--seconds", "300", "--realtime"}, kSource,
-                      (dir.path() / "robot.log").string());
-}
-
-std::string run_args(const std::string& config, const fs::path& out, int trials, const std::string& telemetry) {
-  return "run config/tasks/circle.yaml --controller position --trials " + std::to_string(trials) +
-         " --hal dds --dds-config '" + config + "' --realtime --telemetry " + telemetry + " --out '" + out.string() +
-         "'";
-}
 
 // Mean over the trial's samples and s0..w1 of |qdot_des| (the task's velocity file).
 double mean_reference_speed_rad_s() {
@@ -73,15 +50,6 @@ double mean_reference_speed_rad_s() {
     for (int j = 0; j < 6 && row >> v; ++j, ++n) sum += std::abs(v);
   }
   return sum / static_cast<double>(n);
-}
-
-// The value of `"key": <number>` in summary.json, the first after `section`'s key.
-double json_number(const std::string& json, const std::string& key, const std::string& section = "") {
-  const std::size_t from = section.empty() ? 0 : json.find("\"" + section + "\": ");
-  if (from == std::string::npos) return std::nan("");
-  const std::size_t at = json.find("\"" + key + "\": ", from);
-  if (at == std::string::npos) return std::nan("");
-  return std::stod(json.substr(at + key.size() + 4));
 }
 
 // Two trials of the circle with the position controller, the arm in another process, score
@@ -188,55 +156,75 @@ bool held_for(const fs::path& telemetry, std::size_t n) {
 
 // The robot dies (SIGKILL: no DDS goodbye) during trial 1 or later. The controller side keeps
 // the last good state for stale_after_ticks - 1 reads; the next read is stale: the loop
-// suspends the controller and holds. A restarted robot's state resumes control, and the run
-// completes with both events recorded.
+// suspends the controller and holds. A restarted robot's state resumes control, after a
+// re-approach of the next trial's start, and the run records all three events.
+// Nothing here is timed: each step waits for the event before it (the run's trials.csv, the
+// held telemetry, the re-approached trial and one more), and `ctl stop` ends the run, so a
+// restart slowed by a loaded machine cannot outlast the run (a fixed trial count let it).
 TEST(DdsProgram, KillingTheRobotTriggersStaleStateAndRestartingItResumesControl) {
   constexpr std::uint64_t kStaleAfterTicks = 250;  // dds_config()'s
-  constexpr int kTrials = 5;
   TempDir dir;
-  const std::string config = dds_config(dir, 181);
+  const std::string config = dds_config(dir, 181, 120.0);  // the first state: a bound only
   std::optional<ChildProcess> robot;
-  robot.emplace(kProgram, std::vector<std::string>{"sim-robot", "--config", config, "--seconds", "300", "--realtime"},
+  robot.emplace(kProgram, std::vector<std::string>{"sim-robot", "--config", config, "--seconds", "600", "--realtime"},
                 kSource, (dir.path() / "robot.log").string());
   ASSERT_TRUE(robot->started());
   const fs::path out = dir.path() / "dds";
-  std::vector<std::string> args = {"run", "config/tasks/circle.yaml", "--controller", "position", "--trials",
-                                   std::to_string(kTrials), "--hal", "dds", "--dds-config", config, "--realtime",
-                                   "--telemetry", "all", "--out", out.string()};
+  // Trials enough to outlast any restart; `ctl stop` ends the run once control is back.
+  std::vector<std::string> args = {"run", "config/tasks/circle.yaml", "--controller", "position", "--trials", "1000",
+                                   "--hal", "dds", "--dds-config", config, "--realtime", "--telemetry", "all",
+                                   "--out", out.string()};
   ChildProcess controller(kProgram, args, kSource, (dir.path() / "run.log").string());
   ASSERT_TRUE(controller.started());
 
   // Bounds only decide failure: the approach takes about 4 s, a trial 2 s.
   auto eventually = [&](auto predicate) {
-    for (int i = 0; i < 1200; ++i) {
+    for (int i = 0; i < 2400; ++i) {
       if (predicate()) return true;
       if (controller.wait_exit(0.0)) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     return false;
   };
-  ASSERT_TRUE(eventually([&] { return fs::exists(out / "trials.csv") && lines_of(read_text(out / "trials.csv")).size() >= 2; }))
+  const auto rows = [&] { return lines_of(read_text(out / "trials.csv")); };
+  ASSERT_TRUE(eventually([&] { return rows().size() >= 2; }))
       << read_text(dir.path() / "run.log") << read_text(dir.path() / "robot.log");
   robot->signal(SIGKILL);
   ASSERT_EQ(robot->wait_exit(30.0), std::optional<int>(128 + SIGKILL));
   ASSERT_TRUE(eventually([&] { return held_for(out / "telemetry.csv", kStaleAfterTicks + 10); }))
       << "the loop stopped ticking or kept getting fresh state\n" << read_text(dir.path() / "run.log");
-  robot.emplace(kProgram, std::vector<std::string>{"sim-robot", "--config", config, "--seconds", "300", "--realtime"},
+  robot.emplace(kProgram, std::vector<std::string>{"sim-robot", "--config", config, "--seconds", "600", "--realtime"},
                 kSource, (dir.path() / "robot2.log").string());
+  // The trial re-approached (its faults cell says so) and one more after it, under control.
+  const auto reapproached_then_one_more = [&] {
+    const std::vector<std::string> r = rows();
+    for (std::size_t i = 1; i + 1 < r.size(); ++i)
+      if (r[i].find("reapproach>position") != std::string::npos) return true;
+    return false;
+  };
+  ASSERT_TRUE(eventually(reapproached_then_one_more))
+      << read_text(out / "trials.csv") << read_text(dir.path() / "robot2.log") << read_text(dir.path() / "run.log");
+  ChildProcess stop(kProgram, {"ctl", "--run", out.string(), "stop"}, kSource, (dir.path() / "ctl.log").string());
+  EXPECT_EQ(stop.wait_exit(60.0), std::optional<int>(0)) << read_text(dir.path() / "ctl.log");
 
   const std::optional<int> code = controller.wait_exit(120.0);
   ASSERT_TRUE(code.has_value()) << "the run never finished";
   EXPECT_EQ(*code, 0) << read_text(dir.path() / "run.log");
   const std::string summary = read_text(out / "summary.json");
-  EXPECT_EQ(json_number(summary, "trials", "totals"), static_cast<double>(kTrials)) << summary;
+  const std::vector<double> mae = trials_column(out / "trials.csv", "mae_rad");
+  ASSERT_GE(mae.size(), 4u) << read_text(out / "trials.csv");  // trial 0, the kill, the re-approach, one more
+  EXPECT_EQ(json_number(summary, "trials", "totals"), static_cast<double>(mae.size())) << summary;
   EXPECT_EQ(json_number(summary, "stale_episodes"), 1.0) << summary;
 
   const std::vector<Fault> faults = faults_of(summary);
-  ASSERT_EQ(faults.size(), 2u) << summary;
+  ASSERT_EQ(faults.size(), 3u) << summary << read_text(dir.path() / "robot2.log") << read_text(dir.path() / "run.log");
   EXPECT_EQ(faults[0].kind, "stale_state");
   EXPECT_EQ(faults[0].what, "dds hardware: stale state");
   EXPECT_EQ(faults[1].kind, "state_restored");
   ASSERT_GT(faults[1].tick, faults[0].tick);
+  // The new robot starts at its own pose: held there, then the start ramp, then control.
+  EXPECT_EQ(faults[2].kind, "reapproach");
+  EXPECT_GT(faults[2].tick, faults[1].tick);
   // Every tick from the stale one to the restoring one was held.
   EXPECT_EQ(json_number(summary, "stale_ticks", "totals"), static_cast<double>(faults[1].tick - faults[0].tick));
 
@@ -250,10 +238,37 @@ TEST(DdsProgram, KillingTheRobotTriggersStaleStateAndRestartingItResumesControl)
   for (std::uint64_t t = stale_tick - kStaleAfterTicks; t < stale_tick; ++t) EXPECT_EQ(q.at(t), last_fresh) << "tick " << t;
   EXPECT_NE(q.at(stale_tick - kStaleAfterTicks - 1), last_fresh);
 
+  // No position command outruns the guard: each joint steps at most 1.5 x its URDF velocity
+  // limit (s0..e1 1.5 rad/s, wrist 4 rad/s; the margin trajectories are allowed) per tick, and
+  // the hold at the restored state is where that state puts the arm. Columns: tick, time_s,
+  // compute_us, then 7 per group: q, qd, effort, q_ref, qd_ref, q_cmd, tau_cmd; cmd_mode.
+  const double limit_rad_s[7] = {1.5, 1.5, 1.5, 1.5, 4.0, 4.0, 4.0};
+  const auto telemetry = lines_of(read_text(out / "telemetry.csv"));
+  std::map<std::uint64_t, std::vector<double>> cmd_q, measured_q;
+  for (std::size_t i = 1; i < telemetry.size(); ++i) {
+    std::istringstream in(telemetry[i]);
+    std::vector<double> cells;
+    std::string cell;
+    while (std::getline(in, cell, ',')) cells.push_back(cell == "position" ? 1.0 : cell == "torque" ? 2.0 : std::atof(cell.c_str()));
+    if (cells.size() < 3 + 7 * 7 + 1) continue;
+    const auto tick = static_cast<std::uint64_t>(cells[0]);
+    measured_q[tick].assign(cells.begin() + 3, cells.begin() + 10);
+    cmd_q[tick].assign(cells.begin() + 3 + 5 * 7, cells.begin() + 3 + 6 * 7);
+  }
+  std::size_t checked_steps = 0;
+  for (const auto& [tick, c] : cmd_q) {
+    const auto previous = cmd_q.find(tick - 1);
+    if (previous == cmd_q.end() || tick == faults[1].tick) continue;  // the restored hold: checked below
+    for (std::size_t j = 0; j < 7; ++j)
+      EXPECT_LE(std::abs(c[j] - previous->second[j]), 1.5 * limit_rad_s[j] * kPeriodS + 1e-9) << "tick " << tick << " joint " << j;
+    ++checked_steps;
+  }
+  EXPECT_GT(checked_steps, (mae.size() - 1) * 1000);
+  ASSERT_TRUE(measured_q.count(faults[1].tick));
+  for (std::size_t j = 0; j < 7; ++j) EXPECT_EQ(cmd_q.at(faults[1].tick)[j], measured_q.at(faults[1].tick)[j]) << j;
+
   // Control resumed: the last trial tracks within the factory controller's score on the real
-  // arm (Table III, 0.077 rad), as an undisturbed run does (test_program.cpp).
-  const std::vector<double> mae = trials_column(out / "trials.csv", "mae_rad");
-  ASSERT_EQ(mae.size(), static_cast<std::size_t>(kTrials));
+  // arm (Table III, 0.077 rad), as an undisturbed run does (test_run_command.cpp).
   EXPECT_LT(mae.back(), 0.077) << read_text(out / "trials.csv");
 }
 
@@ -275,7 +290,7 @@ TEST(DdsProgram, NoRobotOnTheDomainIsARecordedFault) {
 TEST(DdsProgram, BadDdsConfigIsOneLineNamingFileLineAndForm) {
   TempDir dir;
   std::string text = read_text(kSource + "/config/dds/robot.yaml");
-  text.replace(text.find("stale_after_ticks: 3"), 20, "stale_after_ticks: 0");
+  text.replace(text.find("# stale_after_ticks: 3"), 22, "stale_after_ticks: 0");
   const std::string config = dir.write("bad.yaml", text);
   int line = 0;
   {
@@ -291,106 +306,6 @@ TEST(DdsProgram, BadDdsConfigIsOneLineNamingFileLineAndForm) {
   ASSERT_EQ(r.err_lines.size(), 1u) << joined(r.err_lines);
   EXPECT_EQ(r.err_lines[0], "purkinje: " + config + ":" + std::to_string(line) +
                                 ":20: stale_after_ticks: expected an integer in [1, 100000], got '0'");
-}
-
-TEST(DdsConfigFile, ShippedConfigIsTheRos2BaxterDefault) {
-  const app::DdsFile f = app::load_dds_file(kSource + "/config/dds/robot.yaml");
-  EXPECT_EQ(f.dds.domain_id, 0u);
-  EXPECT_EQ(f.dds.state_topic, "rt/robot/joint_states");
-  EXPECT_EQ(f.dds.command_topic, "rt/robot/limb/left/joint_command");
-  EXPECT_EQ(f.dds.joint_names.size(), 7u);
-  EXPECT_EQ(f.dds.qos.reliability, hal::DdsQos::Reliability::kReliable);
-  EXPECT_EQ(f.dds.qos.durability, hal::DdsQos::Durability::kVolatile);
-  EXPECT_EQ(f.dds.qos.history_depth, 1);
-  EXPECT_EQ(f.dds.stale_after_ticks, 3u);
-  EXPECT_EQ(f.dds.position_mode_id, 1);  // baxter_core_msgs/JointCommand POSITION_MODE
-  EXPECT_EQ(f.dds.torque_mode_id, 3);    // TORQUE_MODE
-  EXPECT_TRUE(f.cyclonedds_uri.empty()) << "the loopback config applies only when asked for";
-  EXPECT_EQ(f.sim_robot.command_timeout_s, 0.2);
-  EXPECT_FALSE(f.sim_robot.gravity_compensation.has_value());
-}
-
-TEST(DdsConfigFile, CycloneUriIsResolvedAgainstTheFile) {
-  TempDir dir;
-  std::string text = read_text(kSource + "/config/dds/robot.yaml");
-  text += "cyclonedds_uri: cyclonedds-loopback.xml\n";
-  const std::string path = kSource + "/config/dds/robot.yaml";  // the neighbour of the shipped XML
-  const std::string copy = dir.write("robot.yaml", text);
-  EXPECT_THROW(app::load_dds_file(copy), purkinje::ConfigError);  // no such file next to the copy
-  dir.write("cyclonedds-loopback.xml", read_text(kSource + "/config/dds/cyclonedds-loopback.xml"));
-  EXPECT_EQ(app::load_dds_file(copy).cyclonedds_uri, "file://" + (dir.path() / "cyclonedds-loopback.xml").string());
-  EXPECT_TRUE(app::load_dds_file(path).cyclonedds_uri.empty());
-}
-
-TEST(DdsConfigFile, PartitionIsReadAndAPatternRefused) {
-  TempDir dir;
-  const std::string base = read_text(kSource + "/config/dds/robot.yaml");
-  EXPECT_TRUE(app::load_dds_file(kSource + "/config/dds/robot.yaml").dds.partition.empty());
-  EXPECT_EQ(app::load_dds_file(dir.write("own.yaml", base + "partition: purkinje\n")).dds.partition, "purkinje");
-  // A pattern would also match other graphs' partitions: the file is named and the form given.
-  const std::string bad = dir.write("bad.yaml", base + "partition: \"purk*\"\n");
-  try {
-    app::load_dds_file(bad);
-    FAIL() << "a partition pattern was accepted";
-  } catch (const purkinje::ConfigError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(bad), std::string::npos) << what;
-    EXPECT_NE(what.find("partition"), std::string::npos) << what;
-    EXPECT_NE(what.find("without wildcards"), std::string::npos) << what;
-  }
-}
-
-hal::DdsConfig left_arm() { return app::load_dds_file(kSource + "/config/dds/robot.yaml").dds; }
-
-TEST(SimRobotCommand, JointsAreMatchedByNameAndModesByTheMap) {
-  const hal::DdsConfig config = left_arm();
-  hal::JointCommandMessage m;
-  m.mode = 3;  // TORQUE_MODE
-  // Reversed, plus a joint of the other arm, which is ignored.
-  for (std::size_t j = config.joint_names.size(); j-- > 0;) {
-    m.names.push_back(config.joint_names[j]);
-    m.command.push_back(static_cast<double>(j) + 0.5);
-  }
-  m.names.push_back("right_s0");
-  m.command.push_back(99.0);
-  const std::optional<purkinje::JointCommand> c = app::to_joint_command(m, config);
-  ASSERT_TRUE(c.has_value());
-  EXPECT_EQ(c->mode, purkinje::CommandMode::kTorque);
-  ASSERT_EQ(c->dof, config.joint_names.size());
-  for (std::size_t j = 0; j < c->dof; ++j) EXPECT_EQ(c->torque_nm[j], static_cast<double>(j) + 0.5);
-
-  m.mode = 1;  // POSITION_MODE
-  ASSERT_TRUE(app::to_joint_command(m, config).has_value());
-  EXPECT_EQ(app::to_joint_command(m, config)->position_rad[0], 0.5);
-}
-
-TEST(SimRobotCommand, WhatTheRobotDoesNotTakeIsRejected) {
-  const hal::DdsConfig config = left_arm();
-  hal::JointCommandMessage good;
-  good.mode = 1;
-  good.names = config.joint_names;
-  good.command.assign(config.joint_names.size(), 0.1);
-  ASSERT_TRUE(app::to_joint_command(good, config).has_value());
-
-  hal::JointCommandMessage m = good;
-  m.mode = 2;  // VELOCITY_MODE: not simulated
-  EXPECT_FALSE(app::to_joint_command(m, config).has_value());
-  m = good;
-  m.mode = 4;  // RAW_POSITION_MODE
-  EXPECT_FALSE(app::to_joint_command(m, config).has_value());
-  m = good;
-  m.names.pop_back();
-  m.command.pop_back();  // a configured joint missing
-  EXPECT_FALSE(app::to_joint_command(m, config).has_value());
-  m = good;
-  m.command.pop_back();  // sizes differ
-  EXPECT_FALSE(app::to_joint_command(m, config).has_value());
-  m = good;
-  m.command[2] = std::nan("");
-  EXPECT_FALSE(app::to_joint_command(m, config).has_value());
-  hal::DdsConfig torque_only = config;
-  torque_only.modes = {purkinje::CommandMode::kTorque};
-  EXPECT_FALSE(app::to_joint_command(good, torque_only).has_value());
 }
 
 // The cosine ramp s(t) = (1 - cos(pi t / T)) / 2 peaks at pi d / (2 T): T keeps it at the limit.
@@ -426,6 +341,35 @@ TEST(StartApproach, RampReachesTheStartWithoutExceedingTheSpeedLimit) {
   EXPECT_LE(fastest_rad_s, max_speed_rad_s * (1.0 + 1e-9));
   EXPECT_EQ(command.position_rad[0], 0.5);
   EXPECT_EQ(command.position_rad[1], 0.0);
+}
+
+// Two sim-robots on one domain publishing the same joints (the finding: both were accepted,
+// jumps of 0.3 rad). The run takes the first robot's state, refuses the second's, stops without
+// commanding further (exit 1) and says why in summary.json. The run starts once both robots
+// serve the topic (their logs say so): a second robot slow to start on a loaded machine would
+// otherwise miss a two-trial run.
+TEST(DdsProgram, TwoRobotsOnOneDomainStopTheRunWithTheCause) {
+  TempDir dir;
+  const std::string config = dds_config(dir, 187);
+  ChildProcess first = start_robot(config, dir);
+  ChildProcess second(kProgram, {"sim-robot", "--config", config, "--seconds", "300", "--realtime"}, kSource,
+                      (dir.path() / "robot2.log").string());
+  ASSERT_TRUE(first.started() && second.started());
+  const auto serving = [&](const std::string& log) {
+    return read_text(dir.path() / log).find("purkinje: sim-robot: domain") != std::string::npos;
+  };
+  for (int i = 0; i < 1200 && !(serving("robot.log") && serving("robot2.log")); ++i)  // a bound only
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(serving("robot.log") && serving("robot2.log"))
+      << read_text(dir.path() / "robot.log") << read_text(dir.path() / "robot2.log");
+  const fs::path out = dir.path() / "dds";
+  const auto r = purkinje::app::testing::run_program(run_args(config, out, 2, "none"), dir);
+  EXPECT_EQ(r.exit_code, 1) << joined(r.err_lines);
+  ASSERT_FALSE(r.err_lines.empty());
+  EXPECT_NE(r.err_lines.back().find("a second writer publishes the state topic"), std::string::npos) << joined(r.err_lines);
+  const std::string summary = read_text(out / "summary.json");
+  EXPECT_NE(summary.find("\"kind\": \"stopped\""), std::string::npos) << summary;
+  EXPECT_GE(json_number(summary, "rejected_other_writer"), 1.0) << summary;
 }
 
 }  // namespace

@@ -9,3 +9,13 @@ if(TARGET purkinje_controller_cerebellar)
   add_dependencies(test_app_bench_program purkinje_controller_cerebellar)
 endif()
 gtest_discover_tests(test_app_bench_program TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
+# `sim-robot`: its commands and its state, and its gravity compensation as a child process over
+# Cyclone on loopback (each test its own domain).
+add_executable(test_app_sim_robot test_sim_robot.cpp test_sim_robot_state.cpp)
+target_link_libraries(test_app_sim_robot PRIVATE purkinje::app GTest::gtest_main)
+target_compile_definitions(test_app_sim_robot PRIVATE
+  PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PURKINJE_PROGRAM="$<TARGET_FILE:purkinje>")
+add_dependencies(test_app_sim_robot purkinje)
+gtest_discover_tests(test_app_sim_robot TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/dds/cyclonedds-loopback.xml" TIMEOUT 240)
