@@ -76,7 +76,13 @@ add_library(purkinje_app_experiment STATIC
   experiment/plan.cpp
   experiment/runner.cpp
   experiment/report.cpp
-  experiment/figures.cpp)
+  experiment/figures.cpp
+  experiment/stage_progress.cpp
+  experiment/slurm_runner.cpp
+  experiment/sweep_file.cpp
+  experiment/sweep_plan.cpp
+  experiment/sweep_report.cpp
+  experiment/sweep_command.cpp)
 target_link_libraries(purkinje_app_experiment PUBLIC purkinje_app_run)
 
 # tools/: plugins, bench, soak, ctl, sim-robot, validate-dynamics.

@@ -4,6 +4,10 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include "experiment/runner.hpp"
+#include "experiment/sweep_file.hpp"
 
 namespace CLI {
 class App;
@@ -11,10 +15,30 @@ class App;
 
 namespace purkinje::app {
 
+// Where the stages run: child processes here (`jobs` at a time) or a Slurm job array.
+struct ExecutorOptions {
+  std::string executor = "local";  // local | slurm
+  int jobs = 2;
+  SlurmResources slurm;            // the command line's, over the sweep file's
+  int cpus_per_stage = 0;          // 0: the sweep file's (default 1)
+  std::string memory, time_limit;  // empty: the sweep file's
+  std::vector<std::string> sbatch_options;  // after the sweep file's
+};
+
+// Runs the plan's stages on the executor; a stage `done_before` records as ok is kept.
+std::vector<StageOutcome> execute_stages(const Plan& plan, const std::string& out_dir, const ExecutorOptions& executor,
+                                         const std::vector<StageOutcome>& done_before);
+
+// "2 at a time" / "as a Slurm job array"; the flags that chose it, for the record.
+std::string executor_label(const ExecutorOptions& executor);
+std::string executor_flags(const ExecutorOptions& executor);
+// --jobs, --executor and the Slurm resources, on `paper` and `sweep`.
+void add_executor_options(CLI::App& command, ExecutorOptions& executor);
+
 struct ExperimentOptions {
   std::string out_dir;  // empty: runs/paper-<timestamp>
   bool quick = false;   // few trials and a reduced network: checks the pipeline, not the science
-  int jobs = 2;         // stages at once
+  ExecutorOptions executor;
   bool report_only = false;  // rewrite RESULTS.md from the CSV files already in out_dir
   bool resume = false;       // run only the stages out_dir's stages.csv does not record as ok
 };

@@ -1,5 +1,7 @@
 #include "experiment/runner.hpp"
 
+#include "experiment/stage_progress.hpp"
+
 #include <fcntl.h>
 #include <sched.h>
 #include <signal.h>
@@ -32,14 +34,6 @@ std::string join(const std::vector<std::uint64_t>& v) {
   std::string s;
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + std::to_string(v[i]);
   return s;
-}
-
-// Rows of trials.csv so far (the header excluded): the stage's progress.
-std::uint64_t trials_done(const std::string& stage_dir) {
-  std::ifstream in((fs::path(stage_dir) / "trials.csv").string());
-  std::uint64_t lines = 0;
-  for (std::string line; std::getline(in, line);) ++lines;
-  return lines > 0 ? lines - 1 : 0;
 }
 
 // The CPUs this process may use, in order.
@@ -78,40 +72,6 @@ pid_t spawn(const std::string& program, const std::vector<std::string>& args, co
   _exit(127);
 }
 
-class StageProgress {
- public:
-  // `kept`: trials done by an earlier invocation (--resume), left out of the rate.
-  StageProgress(std::uint64_t total, std::uint64_t kept)
-      : total_(total == 0 ? 1 : total), kept_(kept), tty_(::isatty(STDERR_FILENO) == 1) {}
-  void show(std::uint64_t done, std::size_t stages_done, std::size_t stages, const std::string& running, bool force) {
-    const auto now = std::chrono::steady_clock::now();
-    const double elapsed_s = std::chrono::duration<double>(now - start_).count();
-    if (!tty_ && !force && now - last_ < std::chrono::seconds(30)) return;
-    last_ = now;
-    const double eta_s = done <= kept_ ? 0.0
-                                       : elapsed_s / static_cast<double>(done - kept_) *
-                                             static_cast<double>(total_ - std::min(done, total_));
-    constexpr int kWidth = 30;
-    const int filled = static_cast<int>(kWidth * std::min(done, total_) / total_);
-    std::fprintf(stderr, "%s[%.*s%*s] %llu/%llu trials  %zu/%zu stages  %.0f s  ETA %.0f s  %s%s", tty_ ? "\r\033[K" : "",
-                 filled, "##############################", kWidth - filled, "", static_cast<unsigned long long>(done),
-                 static_cast<unsigned long long>(total_), stages_done, stages, elapsed_s, eta_s, running.c_str(),
-                 tty_ ? "" : "\n");
-    std::fflush(stderr);
-  }
-  void note(const std::string& line) {
-    std::fprintf(stderr, "%s%s\n", tty_ ? "\r\033[K" : "", line.c_str());
-    std::fflush(stderr);
-  }
-
- private:
-  std::uint64_t total_;
-  std::uint64_t kept_;
-  bool tty_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last_{};
-};
-
 }  // namespace
 
 namespace {
@@ -138,9 +98,7 @@ class StageRunner {
         finished_trials_ += trials_done(dirs_[i]);
         continue;
       }
-      fs::create_directories(dirs_[i]);
-      std::ofstream((fs::path(dirs_[i]) / "task.yaml").string()) << s.task_yaml;
-      if (!s.arm_yaml.empty()) std::ofstream((fs::path(dirs_[i]) / "arm.yaml").string()) << s.arm_yaml;
+      write_stage_files(s, dirs_[i]);
       out_[i].name = s.name;
       out_[i].log = (fs::path(dirs_[i]) / "run.log").string();
     }
@@ -203,7 +161,7 @@ class StageRunner {
   void start(std::size_t i) {
     const Stage& s = plan_.stages[i];
     std::vector<std::string> args = {"run", (fs::path(dirs_[i]) / "task.yaml").string(), "--out", dirs_[i], "--telemetry",
-                                     s.telemetry_trials.empty() ? "none" : join(s.telemetry_trials)};
+                                     telemetry_argument(s)};
     const std::size_t slot = free_slot();
     const int cpu = jobs_ > 1 && !cpus_.empty() ? cpus_[slot % cpus_.size()] : -1;
     const pid_t pid = spawn(program_, args, out_[i].log, cpu);
@@ -266,16 +224,34 @@ class StageRunner {
 std::vector<StageOutcome> run_stages(const Plan& plan, const std::string& program, const std::string& out_dir, int jobs,
                                      const std::vector<StageOutcome>& done_before) {
   StageRunner runner(plan, program, out_dir, jobs, done_before);
+  const StopOnSignal stop;
+  return runner.run();
+}
+
+StopOnSignal::StopOnSignal() {
   g_stop = 0;
-  struct sigaction sa {}, old_int {}, old_term {};
+  struct sigaction sa {};
   sa.sa_handler = on_stop;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
-  std::vector<StageOutcome> out = runner.run();
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
-  return out;
+  sigaction(SIGINT, &sa, &old_int_);
+  sigaction(SIGTERM, &sa, &old_term_);
+}
+
+StopOnSignal::~StopOnSignal() {
+  sigaction(SIGINT, &old_int_, nullptr);
+  sigaction(SIGTERM, &old_term_, nullptr);
+}
+
+bool StopOnSignal::requested() const { return g_stop != 0; }
+
+void write_stage_files(const Stage& stage, const std::string& dir) {
+  fs::create_directories(dir);
+  std::ofstream((fs::path(dir) / "task.yaml").string()) << stage.task_yaml;
+  if (!stage.arm_yaml.empty()) std::ofstream((fs::path(dir) / "arm.yaml").string()) << stage.arm_yaml;
+}
+
+std::string telemetry_argument(const Stage& stage) {
+  return stage.telemetry_trials.empty() ? "none" : join(stage.telemetry_trials);
 }
 
 void save_outcomes(const std::vector<StageOutcome>& outcomes, double wall_s, const std::string& out_dir) {

@@ -3,6 +3,8 @@
 // bar over all of them on stderr. Off-RT.
 #pragma once
 
+#include <signal.h>
+
 #include <string>
 #include <vector>
 
@@ -24,6 +26,25 @@ struct StageOutcome {
 // A stage `done_before` (in plan order, or empty) records as ok is kept, not run again.
 std::vector<StageOutcome> run_stages(const Plan& plan, const std::string& program, const std::string& out_dir, int jobs,
                                      const std::vector<StageOutcome>& done_before = {});
+
+// <dir>/task.yaml, and <dir>/arm.yaml when the stage has its own arm.
+void write_stage_files(const Stage& stage, const std::string& dir);
+// `purkinje run --telemetry` for the stage: its telemetry trials, or none.
+std::string telemetry_argument(const Stage& stage);
+
+// While it lives, Ctrl-C and SIGTERM only ask the experiment to stop (the stages' own
+// processes get the signal themselves); the previous handlers come back after.
+class StopOnSignal {
+ public:
+  StopOnSignal();
+  ~StopOnSignal();
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+  bool requested() const;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
 
 // <out>/stages.csv: each stage's outcome and the experiment's wall time, so --report-only can
 // rewrite the report later; finished_stages reads it back (a stage it lacks: not run).

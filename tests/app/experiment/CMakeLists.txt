@@ -12,3 +12,29 @@ foreach(plugin cerebellar position hold)
   endif()
 endforeach()
 gtest_discover_tests(test_app_experiment TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 600)
+
+# `experiment sweep`: the sweep file and its plan in process; the command end to end (~10 s).
+add_executable(test_app_sweep test_sweep_file.cpp)
+target_link_libraries(test_app_sweep PRIVATE purkinje::app GTest::gtest_main)
+target_compile_definitions(test_app_sweep PRIVATE PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_app_sweep TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)
+
+foreach(t sweep_program sweep_slurm)
+  add_executable(test_app_${t} test_${t}.cpp)
+  target_link_libraries(test_app_${t} PRIVATE GTest::gtest_main)
+  target_compile_definitions(test_app_${t} PRIVATE
+    PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PURKINJE_PROGRAM="$<TARGET_FILE:purkinje>")
+  add_dependencies(test_app_${t} purkinje purkinje_controller_position)
+endforeach()
+gtest_discover_tests(test_app_sweep_program TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
+# The same sweep on a real one-node Slurm (tests/slurm/cluster.sh), started and stopped around
+# the tests; they skip, saying why, on a machine without Slurm.
+set(slurm_cluster ${CMAKE_CURRENT_BINARY_DIR}/slurm-cluster)
+add_test(NAME app.slurm_cluster_start COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/cluster.sh start ${slurm_cluster})
+add_test(NAME app.slurm_cluster_stop COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/cluster.sh stop ${slurm_cluster})
+set_tests_properties(app.slurm_cluster_start PROPERTIES FIXTURES_SETUP slurm_cluster LABELS slurm)
+set_tests_properties(app.slurm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm_cluster LABELS slurm)
+gtest_discover_tests(test_app_sweep_slurm TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120
+  FIXTURES_REQUIRED slurm_cluster LABELS slurm RESOURCE_LOCK slurm_cluster
+  ENVIRONMENT "PURKINJE_SLURM_CLUSTER=${slurm_cluster}" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
