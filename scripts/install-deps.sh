@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian (bookworm) packages purkinje builds and tests with. Idempotent:
 # prints nothing when everything is present. --cross adds the aarch64 cross packages
-# (toolchain/README.md says why yaml-cpp goes into build/sysroot-arm64 instead).
+# (toolchain/README.md says why yaml-cpp goes into build/sysroot-arm64 instead); --test the
+# peers only the tests use: Slurm and munge, for the one-node cluster of tests/slurm.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,8 +20,9 @@ cross=0
 for arg in "$@"; do
   case "$arg" in
     --cross) cross=1 ;;
-    -h|--help) echo "usage: $0 [--cross]"; exit 0 ;;
-    *) echo "install-deps: unknown option '$arg' (expected --cross)" >&2; exit 2 ;;
+    --test) packages+=(slurmctld slurmd slurm-client munge) ;;
+    -h|--help) echo "usage: $0 [--cross] [--test]"; exit 0 ;;
+    *) echo "install-deps: unknown option '$arg' (expected --cross or --test)" >&2; exit 2 ;;
   esac
 done
 if [ "$cross" = 1 ]; then
