@@ -7,8 +7,12 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <optional>
 #include <string>
+#include <thread>
 
+#include "child_process.hpp"
 #include "sweep_fixture.hpp"
 
 namespace purkinje::app::testing {
@@ -64,6 +68,36 @@ TEST_F(SlurmSweep, FailingStageIsReportedWithItsLogAndTheOthersFinish) {
   EXPECT_NE(read_text(out / "point-1-seed-2" / "run.log").find("command_smoothing_s"), std::string::npos);
   for (const char* done : {"point-0-seed-1", "point-0-seed-2"})
     EXPECT_EQ(trials_column(out / done / "trials.csv", "mae_rad").size(), 3u) << done;
+}
+
+// One stage at a time (slurm.max_running: 1): SIGTERM after the first stage finished cancels
+// the array with the other three unfinished; --resume submits exactly those three.
+TEST_F(SlurmSweep, ResumeAfterACancelledArraySubmitsOnlyWhatIsMissing) {
+  TempDir dir;
+  const std::string sweep = small_sweep(dir);
+  std::ofstream(sweep, std::ios::app) << "slurm: {max_running: 1}\n";
+  const fs::path out = dir.path() / "out";
+  {
+    ChildProcess run(PURKINJE_PROGRAM, {"experiment", "sweep", sweep, "--out", out.string(), "--executor", "slurm"},
+                     dir.path().string(), (dir.path() / "first.log").string());
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(40);
+    while (!fs::exists(out / "point-0-seed-1" / "exit_code") && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    ASSERT_TRUE(fs::exists(out / "point-0-seed-1" / "exit_code")) << read_text(dir.path() / "first.log");
+    run.signal(SIGTERM);
+    EXPECT_EQ(run.wait_exit(30.0), std::optional<int>(130)) << read_text(dir.path() / "first.log");
+  }
+  const std::string first = read_text(dir.path() / "first.log");
+  EXPECT_NE(first.find("the Slurm jobs are cancelled"), std::string::npos) << first;
+  EXPECT_FALSE(fs::exists(out / "point-1-seed-2" / "exit_code")) << "cancelled before it ran";
+  ProgramResult r;
+  timed_run("experiment sweep '" + sweep + "' --out '" + out.string() + "' --executor slurm --resume", dir, r);
+  ASSERT_EQ(r.exit_code, 0) << joined(r.err_lines);
+  const std::string err = joined(r.err_lines);
+  EXPECT_NE(err.find("submitted 3 stages to Slurm"), std::string::npos) << err;
+  EXPECT_EQ(err.find("stage point-0-seed-1:"), std::string::npos) << "kept, not run again: " << err;
+  for (const std::string& stage : sweep_stages())
+    EXPECT_EQ(trials_column(out / stage / "trials.csv", "mae_rad").size(), 3u) << stage;
 }
 
 }  // namespace
