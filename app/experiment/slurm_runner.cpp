@@ -147,8 +147,13 @@ class SlurmStages {
       const std::size_t dep = plan_.stages[i].depends_on.empty() ? plan_.stages.size() : index_of(plan_.stages[i].depends_on);
       (dep < plan_.stages.size() && waiting_[dep] ? second : first).push_back(i);
     }
-    if (!first.empty()) jobs_.push_back(submit(first, ""));
-    if (!second.empty()) jobs_.push_back(submit(second, jobs_.empty() ? "" : "afterany:" + jobs_.back()));
+    try {
+      if (!first.empty()) jobs_.push_back(submit(first, ""));
+      if (!second.empty()) jobs_.push_back(submit(second, jobs_.empty() ? "" : "afterany:" + jobs_.back()));
+    } catch (const ResourceError&) {
+      if (!jobs_.empty()) scancel();  // half an experiment on the cluster, unwatched: none
+      throw;
+    }
     std::string ids;
     for (const std::string& j : jobs_) ids += (ids.empty() ? "" : ", ") + j;
     std::fprintf(stderr, "purkinje: submitted %zu stages to Slurm as job %s (logs in %s)\n", first.size() + second.size(),
@@ -222,10 +227,14 @@ class SlurmStages {
     return read_all(log).find_first_not_of(" \n") == std::string::npos;
   }
 
-  std::vector<StageOutcome> cancel(StageProgress& progress) {
+  int scancel() const {
     std::vector<std::string> argv = {"scancel"};
     argv.insert(argv.end(), jobs_.begin(), jobs_.end());
-    const int code = run_program(argv, "", (slurm_dir_ / "scancel.txt").string());
+    return run_program(argv, "", (slurm_dir_ / "scancel.txt").string());
+  }
+
+  std::vector<StageOutcome> cancel(StageProgress& progress) {
+    const int code = scancel();
     progress.note(code == 0 ? "purkinje: interrupted: the Slurm jobs are cancelled; --resume submits what did not finish"
                             : "purkinje: interrupted, and scancel failed: see " + (slurm_dir_ / "scancel.txt").string());
     collect(progress);

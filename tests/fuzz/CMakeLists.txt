@@ -28,6 +28,11 @@ purkinje_add_fuzzer(task_config)
 target_link_libraries(fuzz_task_config PRIVATE purkinje_fuzz_app_loaders)
 target_compile_definitions(fuzz_task_config PRIVATE PURKINJE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
+# The sweep file of `experiment sweep`.
+purkinje_add_fuzzer(sweep_file ${app_src}/experiment/sweep_file.cpp)
+target_link_libraries(fuzz_sweep_file PRIVATE purkinje_fuzz_app_loaders)
+target_compile_definitions(fuzz_sweep_file PRIVATE PURKINJE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
 purkinje_add_fuzzer(trajectory)
 target_link_libraries(fuzz_trajectory PRIVATE purkinje_fuzz_app_loaders)
 

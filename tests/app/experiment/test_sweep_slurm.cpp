@@ -70,6 +70,19 @@ TEST_F(SlurmSweep, FailingStageIsReportedWithItsLogAndTheOthersFinish) {
     EXPECT_EQ(trials_column(out / done / "trials.csv", "mae_rad").size(), 3u) << done;
 }
 
+// A partition the cluster lacks: sbatch refuses, and its reason is the command's one-line error.
+TEST_F(SlurmSweep, SbatchRefusalIsOneLineWithSlurmsReason) {
+  TempDir dir;
+  ProgramResult r;
+  timed_run("experiment sweep '" + small_sweep(dir) + "' --out '" + (dir.path() / "out").string() +
+                "' --executor slurm --sbatch-option=--partition=no-such-partition",
+            dir, r);
+  EXPECT_EQ(r.exit_code, 1);
+  ASSERT_FALSE(r.err_lines.empty());
+  EXPECT_NE(joined(r.err_lines).find("sbatch: refused the stages' job array (exit 1): sbatch: error: invalid partition"),
+            std::string::npos) << joined(r.err_lines);
+}
+
 // One stage at a time (slurm.max_running: 1): SIGTERM after the first stage finished cancels
 // the array with the other three unfinished; --resume submits exactly those three.
 TEST_F(SlurmSweep, ResumeAfterACancelledArraySubmitsOnlyWhatIsMissing) {
