@@ -2,7 +2,8 @@
 # Installs the Debian (bookworm) packages purkinje builds and tests with. Idempotent:
 # prints nothing when everything is present. --cross adds the aarch64 cross packages
 # (toolchain/README.md says why yaml-cpp goes into build/sysroot-arm64 instead); --test the
-# peers only tests use (Fast DDS 2.9 and its type generator, for the ROS 2 interop test).
+# peers only the tests use: Fast DDS 2.9 and its type generator (the ROS 2 interop test), Slurm
+# and munge (the one-node cluster of tests/slurm).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,7 +21,7 @@ cross=0
 for arg in "$@"; do
   case "$arg" in
     --cross) cross=1 ;;
-    --test) packages+=(libfastrtps-dev fastddsgen) ;;
+    --test) packages+=(libfastrtps-dev fastddsgen slurmctld slurmd slurm-client munge) ;;
     -h|--help) echo "usage: $0 [--cross] [--test]"; exit 0 ;;
     *) echo "install-deps: unknown option '$arg' (expected --cross or --test)" >&2; exit 2 ;;
   esac
