@@ -16,6 +16,8 @@ add_library(purkinje_sim_simbody STATIC
   src/urdf_chain.cpp
   src/simbody_chain.cpp
   src/arm_model.cpp
+  src/dynamics_regressor.cpp
+  src/identified_chain.cpp
   src/sea_force.cpp
   src/simbody_arm.cpp
   src/sim_bench.cpp

@@ -1,5 +1,7 @@
 #include "purkinje/sim/arm_config.hpp"
 
+#include <cmath>
+
 namespace purkinje::sim {
 namespace {
 
@@ -39,6 +41,25 @@ PidGains default_position_gains(const std::string& joint_name) {
   if (s == "w0") return {47.0, 94.0, 0.86};
   if (s == "w1") return {59.0, 118.0, 0.86};
   if (s == "w2") return {60.0, 120.0, 0.86};
+  return {};
+}
+
+std::string inertial_inconsistency(const Inertial& inertial) {
+  const auto& I = inertial.inertia_com_kgm2;
+  for (const double v : {inertial.mass_kg, inertial.com_m[0], inertial.com_m[1], inertial.com_m[2], I[0], I[1], I[2],
+                         I[3], I[4], I[5]})
+    if (!std::isfinite(v)) return "every value must be a finite number";
+  if (!(inertial.mass_kg > 0.0)) return "the mass must be > 0 kg";
+  // Sigma = 1/2 tr(I) 1 - I is the mass's second moment about the COM: a body's is positive
+  // definite, and its eigenvalues s_k give the principal moments s_a + s_b. Sylvester's test.
+  const double half_trace = 0.5 * (I[0] + I[1] + I[2]);
+  const double sxx = half_trace - I[0], syy = half_trace - I[1], szz = half_trace - I[2];
+  const double sxy = -I[3], sxz = -I[4], syz = -I[5];
+  const double minor2 = sxx * syy - sxy * sxy;
+  const double minor3 = sxx * (syy * szz - syz * syz) - sxy * (sxy * szz - syz * sxz) + sxz * (sxy * syz - syy * sxz);
+  if (!(sxx > 0.0 && minor2 > 0.0 && minor3 > 0.0))
+    return "the inertia about the COM must be positive definite with each principal moment below the sum of "
+           "the other two (triangle inequalities)";
   return {};
 }
 

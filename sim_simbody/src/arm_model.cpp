@@ -12,6 +12,7 @@ using SimTK::Vec3;
 struct ArmModel::Impl {
   Chain chain;
   AssistSpring assist;
+  std::vector<JointFriction> friction;  // empty or one per joint
   int assist_index = -1;  // joint the assist spring acts on, -1 = none
   SimTK::MultibodySystem system;
   SimTK::SimbodyMatterSubsystem matter{system};
@@ -23,10 +24,15 @@ struct ArmModel::Impl {
   mutable SimTK::Vector residual;
   mutable SimTK::Vector_<SpatialVec> body_forces;
 
-  Impl(const Chain& c, const AssistSpring& a) : chain(c), assist(a) {
+  Impl(const Chain& c, const AssistSpring& a, std::vector<JointFriction> f)
+      : chain(c), assist(a), friction(std::move(f)) {
     if (chain.joints.empty() || chain.joints.size() > kMaxJoints) {
       throw std::invalid_argument("ArmModel: the chain must have 1.." + std::to_string(kMaxJoints) +
                                   " joints, it has " + std::to_string(chain.joints.size()));
+    }
+    if (!friction.empty() && friction.size() != chain.joints.size()) {
+      throw std::invalid_argument("ArmModel: friction must be empty or one entry per joint (" +
+                                  std::to_string(chain.joints.size()) + "), got " + std::to_string(friction.size()));
     }
     if (assist.enabled) {
       for (std::size_t i = 0; i < chain.joints.size(); ++i) {
@@ -65,13 +71,17 @@ struct ArmModel::Impl {
     }
   }
 
+  double friction_nm(std::size_t i, double qdot) const {
+    return friction.empty() ? 0.0 : friction_torque_nm(friction[i], qdot);
+  }
+
   double assist_nm(const JointVector& q) const {
     return -(assist.offset_nm + assist.slope_nm_per_rad * q[static_cast<std::size_t>(assist_index)]);
   }
 };
 
-ArmModel::ArmModel(const Chain& chain, const AssistSpring& assist)
-    : impl_(std::make_unique<Impl>(chain, assist)) {}
+ArmModel::ArmModel(const Chain& chain, const AssistSpring& assist, std::vector<JointFriction> friction)
+    : impl_(std::make_unique<Impl>(chain, assist, std::move(friction))) {}
 ArmModel::~ArmModel() = default;
 ArmModel::ArmModel(ArmModel&&) noexcept = default;
 ArmModel& ArmModel::operator=(ArmModel&&) noexcept = default;
@@ -79,6 +89,9 @@ ArmModel& ArmModel::operator=(ArmModel&&) noexcept = default;
 std::size_t ArmModel::dof() const noexcept { return impl_->dof(); }
 const Chain& ArmModel::chain() const noexcept { return impl_->chain; }
 const AssistSpring& ArmModel::assist_spring() const noexcept { return impl_->assist; }
+JointFriction ArmModel::joint_friction(std::size_t joint) const noexcept {
+  return impl_->friction.empty() ? JointFriction{} : impl_->friction[joint];
+}
 
 JointVector ArmModel::inverse_dynamics_nm(const JointVector& q_rad, const JointVector& qdot_rad_s,
                                           const JointVector& qddot_rad_s2) const {
@@ -93,7 +106,8 @@ JointVector ArmModel::inverse_dynamics_nm(const JointVector& q_rad, const JointV
                                                 m.residual);
   JointVector tau{};
   for (std::size_t i = 0; i < m.dof(); ++i) {
-    tau[i] = m.residual[static_cast<int>(i)] + m.chain.joints[i].damping_nms_per_rad * qdot_rad_s[i];
+    tau[i] = m.residual[static_cast<int>(i)] + m.chain.joints[i].damping_nms_per_rad * qdot_rad_s[i] +
+             m.friction_nm(i, qdot_rad_s[i]);
   }
   if (m.assist_index >= 0) tau[static_cast<std::size_t>(m.assist_index)] -= m.assist_nm(q_rad);
   return tau;
@@ -122,6 +136,7 @@ JointVector ArmModel::assist_torque_nm(const JointVector& q_rad) const {
 
 JointVector ArmModel::holding_torque_nm(const JointVector& q_rad) const {
   JointVector tau = gravity_torque_nm(q_rad);
+  for (std::size_t i = 0; i < impl_->dof(); ++i) tau[i] += impl_->friction_nm(i, 0.0);
   if (impl_->assist_index >= 0) tau[static_cast<std::size_t>(impl_->assist_index)] -= impl_->assist_nm(q_rad);
   return tau;
 }

@@ -37,6 +37,14 @@ double spring_torque_nm(const ActuatorInputs& in, const ArmBodies& bodies, const
   return in.sea[j].stiffness_nm_per_rad * deflection;
 }
 
+double joint_friction_on_link_nm(const ActuatorInputs& in, std::size_t j, double qdot_rad_s) {
+  return -friction_torque_nm(in.friction[j], qdot_rad_s);
+}
+
+double joint_load_energy_j(const ActuatorInputs& in, std::size_t j, double q_rad) {
+  return in.friction[j].offset_nm * q_rad;
+}
+
 double rotor_kinetic_energy_j(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s) {
   double energy_j = 0.0;
   for (std::size_t j = 0; j < in.dof; ++j) {
@@ -113,7 +121,7 @@ void SeaForce::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec
     const int l = b.link_qu[j];
     const double q = q_all[l];
     const double qdot = u_all[l];
-    double link_torque = -in.link_damping_nms_per_rad[j] * qdot;
+    double link_torque = -in.link_damping_nms_per_rad[j] * qdot + joint_friction_on_link_nm(in, j, qdot);
     if (in.has_rotor(j)) {
       const int r = b.rotor_z[j];
       const double sea_torque = in.sea[j].stiffness_nm_per_rad * (z[r] - q) +
@@ -152,6 +160,7 @@ SimTK::Real SeaForce::calcPotentialEnergy(const SimTK::State& s) const {
   double energy_j = 0.0;
   for (std::size_t j = 0; j < in.dof; ++j) {
     const double q = b.links[j].getOneQ(s, 0);
+    energy_j += joint_load_energy_j(in, j, q);
     if (in.has_rotor(j)) {
       const double deflection = b.rotor_angle_rad(s, j) - q;
       energy_j += 0.5 * in.sea[j].stiffness_nm_per_rad * deflection * deflection;

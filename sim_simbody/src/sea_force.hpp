@@ -1,6 +1,6 @@
 // The forces SimbodyArm adds to the rigid arm, as one Simbody custom force: each series
 // elastic actuator (spring + damper between rotor and link, motor torque on the rotor),
-// URDF link damping, the S1 assist spring, and the end-effector perturbations (the guide
+// URDF link damping, identified joint friction, the S1 assist spring, and the end-effector perturbations (the guide
 // last). The rotors are this force's own state: Spong's reduced flexible-joint model, where
 // a rotor turns on a ground-fixed axis and its spin is its only kinetic energy, so a rotor
 // is J_r * rotor_accel = motor - sea: two auxiliary (z) states, not a Simbody body.
@@ -23,6 +23,7 @@ struct ActuatorInputs {
   JointVector motor_torque_nm{};       // held over a step, already saturated
   std::array<SeaParams, kMaxJoints> sea{};  // stiffness 0 = rigid joint
   JointVector link_damping_nms_per_rad{};
+  std::array<JointFriction, kMaxJoints> friction{};  // identified; zero: none
   int assist_index = -1;
   AssistSpring assist;
   std::optional<ElasticBand> band;
@@ -66,6 +67,11 @@ SimTK::Vec3 block_force_n(const ActuatorInputs& in, const ArmBodies& bodies, con
 
 // The guiding hand's pull on the end effector, only inside its window; needs Stage::Velocity.
 SimTK::Vec3 guide_pull_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s);
+
+// The identified friction and load on joint j's link (the joint supplies friction_torque_nm;
+// the link feels its opposite). Its constant offset is a potential: joint_load_energy_j.
+double joint_friction_on_link_nm(const ActuatorInputs& in, std::size_t joint, double qdot_rad_s);
+double joint_load_energy_j(const ActuatorInputs& in, std::size_t joint, double q_rad);
 
 // The rotors' kinetic energy, which Simbody's system energy does not hold (they are z states).
 double rotor_kinetic_energy_j(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s);

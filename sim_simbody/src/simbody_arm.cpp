@@ -6,6 +6,7 @@
 
 #include <Simbody.h>
 
+#include "purkinje/sim/identified_chain.hpp"
 #include "sea_force.hpp"
 #include "simbody_chain.hpp"
 
@@ -89,8 +90,8 @@ struct SimbodyArm::Impl {
 
   explicit Impl(const ArmConfig& c)
       : config(c),
-        chain(load_urdf_chain(c.urdf_path, c.base_link, c.joints)),
-        model(chain, c.s1_assist),
+        chain(load_arm_chain(c)),
+        model(chain, c.s1_assist, arm_friction(c)),
         dof(chain.joints.size()) {
     validate_and_fill();
     plant = std::make_unique<Plant>(chain, inputs, payload, config);
@@ -145,6 +146,7 @@ struct SimbodyArm::Impl {
       }
       inputs.sea[j] = sea;
       inputs.link_damping_nms_per_rad[j] = joint.damping_nms_per_rad;
+      inputs.friction[j] = model.joint_friction(j);
       gains[j] = config.position_gains.empty() ? default_position_gains(joint.name) : config.position_gains[j];
       effort_limit_nm[j] = joint.effort_nm;
       if (joint.name == config.s1_assist.joint && config.s1_assist.enabled) {

@@ -2,13 +2,13 @@
 # errors, the series elastic actuators, POSITION control and lockstep time.
 set(PURKINJE_SIM_TEST_DEFS PURKINJE_BAXTER_URDF="${PROJECT_SOURCE_DIR}/config/baxter/baxter.urdf")
 
-add_executable(purkinje_sim_model_tests urdf_chain_test.cpp arm_model_test.cpp)
+add_executable(purkinje_sim_model_tests urdf_chain_test.cpp arm_model_test.cpp dynamics_regressor_test.cpp)
 target_link_libraries(purkinje_sim_model_tests PRIVATE purkinje::sim_simbody GTest::gtest_main)
 target_compile_definitions(purkinje_sim_model_tests PRIVATE ${PURKINJE_SIM_TEST_DEFS})
 gtest_discover_tests(purkinje_sim_model_tests TEST_PREFIX "sim." DISCOVERY_TIMEOUT 60)
 
 add_executable(purkinje_sim_arm_tests pendulum_test.cpp sea_test.cpp position_control_test.cpp
-  lockstep_test.cpp perturbation_test.cpp)
+  lockstep_test.cpp perturbation_test.cpp friction_test.cpp)
 target_link_libraries(purkinje_sim_arm_tests PRIVATE purkinje::sim_simbody purkinje_test_alloc_guard
   GTest::gtest_main)
 target_compile_definitions(purkinje_sim_arm_tests PRIVATE ${PURKINJE_SIM_TEST_DEFS})

@@ -3,9 +3,12 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "purkinje/sim/joint_friction.hpp"
+#include "purkinje/sim/urdf_chain.hpp"
 #include "purkinje/types/joint_types.hpp"
 
 namespace purkinje::sim {
@@ -52,6 +55,20 @@ PidGains gazebo_position_gains(const std::string& joint_name);
 // The gains POSITION mode uses by default: stable on the springs (settle < 1 s).
 PidGains default_position_gains(const std::string& joint_name);
 
+// The arm's dynamics identified from recordings (`purkinje identify-dynamics`), one entry per
+// joint: the moving link's inertial values replace the URDF's (welded links lumped in, link
+// frame), and the friction replaces the URDF's damping.
+struct IdentifiedDynamics {
+  std::string source;  // the parameter file, for messages
+  std::vector<Inertial> links;
+  std::vector<JointFriction> friction;
+};
+
+// Why `inertial` cannot be a rigid body, or empty if it can: the mass must be > 0 and the
+// inertia about the COM positive definite with every principal moment below the sum of the
+// other two (the triangle inequalities), i.e. 1/2 tr(I) 1 - I positive definite.
+std::string inertial_inconsistency(const Inertial& inertial);
+
 struct ArmConfig {
   std::string urdf_path;
   std::string base_link = "left_arm_mount";
@@ -62,6 +79,7 @@ struct ArmConfig {
   double position_loop_rate_hz = 1000.0;      // inner PID rate in POSITION mode
   bool gravity_compensation_in_torque_mode = false;  // as in the paper
   AssistSpring s1_assist;
+  std::optional<IdentifiedDynamics> dynamics;  // none: the URDF's inertia and damping
   std::vector<double> initial_position_rad;   // empty = zero pose
   double control_period_s = 0.002;
   double integrator_accuracy = 1e-4;
