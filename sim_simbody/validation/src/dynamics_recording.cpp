@@ -12,13 +12,12 @@
 namespace purkinje::sim {
 namespace {
 
-std::runtime_error recording_error(const std::string& path, std::size_t line,
-                                   const std::string& what) {
+RecordingError recording_error(const std::string& path, std::size_t line, const std::string& what) {
   std::ostringstream out;
   out << path;
   if (line > 0) out << ":" << line;
   out << ": " << what;
-  return std::runtime_error(out.str());
+  return RecordingError(out.str());
 }
 
 std::vector<std::string_view> split_fields(std::string_view line, bool comma_separated) {
@@ -58,8 +57,8 @@ std::size_t find_column(const std::vector<std::string_view>& header, const std::
   for (const auto& j : joints) expected += (expected.empty() ? "" : " ") + j;
   throw recording_error(path, 1,
                         "missing column '" + name +
-                            "' (expected header names ang_left_<j>, vel_left_<j>, torq_left_<j> "
-                            "for joints " + expected + ")");
+                            "' (expected header names ang_<joint>, vel_<joint>, torq_<joint> "
+                            "for the arm's joints " + expected + ")");
 }
 
 double median(std::vector<double> values) {
@@ -130,11 +129,10 @@ void find_period_from_motion(DynamicsRecording& rec, std::size_t dof) {
 
 }  // namespace
 
-DynamicsRecording read_recording_csv(const std::string& path,
-                                     const std::vector<std::string>& joint_short_names) {
-  const std::size_t dof = joint_short_names.size();
+DynamicsRecording read_arm_recording_csv(const std::string& path, const std::vector<std::string>& joint_names) {
+  const std::size_t dof = joint_names.size();
   if (dof == 0 || dof > kMaxJoints)
-    throw std::invalid_argument("read_recording_csv: expected 1 to " +
+    throw std::invalid_argument("read_arm_recording_csv: expected 1 to " +
                                 std::to_string(kMaxJoints) + " joint names, got " +
                                 std::to_string(dof));
   std::ifstream file(path);
@@ -142,7 +140,7 @@ DynamicsRecording read_recording_csv(const std::string& path,
 
   DynamicsRecording rec;
   rec.path = path;
-  rec.joints = joint_short_names;
+  rec.joints = joint_names;
 
   std::string header_line;
   if (!std::getline(file, header_line))
@@ -153,9 +151,9 @@ DynamicsRecording read_recording_csv(const std::string& path,
 
   std::vector<std::size_t> ang_col(dof), vel_col(dof), torq_col(dof);
   for (std::size_t j = 0; j < dof; ++j) {
-    ang_col[j] = find_column(header, "ang_left_" + joint_short_names[j], path, joint_short_names);
-    vel_col[j] = find_column(header, "vel_left_" + joint_short_names[j], path, joint_short_names);
-    torq_col[j] = find_column(header, "torq_left_" + joint_short_names[j], path, joint_short_names);
+    ang_col[j] = find_column(header, "ang_" + joint_names[j], path, joint_names);
+    vel_col[j] = find_column(header, "vel_" + joint_names[j], path, joint_names);
+    torq_col[j] = find_column(header, "torq_" + joint_names[j], path, joint_names);
   }
   std::optional<std::size_t> time_col;
   for (const char* name : {"time", "time_s", "t"}) {
@@ -214,6 +212,16 @@ DynamicsRecording read_recording_csv(const std::string& path,
   } else {
     find_period_from_motion(rec, dof);
   }
+  rec.lines = std::move(sample_lines);
+  return rec;
+}
+
+DynamicsRecording read_recording_csv(const std::string& path,
+                                     const std::vector<std::string>& joint_short_names) {
+  std::vector<std::string> names;
+  for (const std::string& j : joint_short_names) names.push_back("left_" + j);
+  DynamicsRecording rec = read_arm_recording_csv(path, names);
+  rec.joints = joint_short_names;
   return rec;
 }
 

@@ -1,8 +1,11 @@
 // A recorded joint trajectory with its measured torques, read from the layout of the
 // real-Baxter dataset (EduardoRosLab/Baxter_Dynamic_Model): a header line naming
-// ang_left_<j>, vel_left_<j>, torq_left_<j>, then one sample per line.
+// ang_<joint>, vel_<joint>, torq_<joint> for each URDF joint (ang_left_s0 ...), then one
+// sample per line.
 #pragma once
 
+#include <cstddef>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -10,12 +13,20 @@
 
 namespace purkinje::sim {
 
+// A recording that cannot be read, or does not suit the arm or the method: the message names
+// the file and, where there is one, the line and column.
+class RecordingError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct DynamicsRecording {
   std::string path;
   double sample_period_s = 0.0;
   std::string sample_period_source;   // how the period was found, for the report
-  std::vector<std::string> joints;    // short names (s0, s1, ...), the order of the entries below
+  std::vector<std::string> joints;    // the names asked for, the order of the entries below
   std::vector<JointVector> q, qdot, torque;  // rad, rad/s, N m; one per sample
+  std::vector<std::size_t> lines;            // each sample's line in the file
 };
 
 // Columns may be separated by blanks or commas. The sample period comes from a time
@@ -23,7 +34,9 @@ struct DynamicsRecording {
 // the dataset has none, so without one it is estimated from the positions and velocities
 // (least squares of q[k+1] - q[k-1] = 2 dt qdot[k]) and snapped to the nearest common
 // logging rate (..., 50, 60, 100, 125, 200, 250, ... Hz) within 5%.
-// Throws std::runtime_error naming the file, line and column of a problem.
+// Throws RecordingError naming the file, line and column of a problem.
+DynamicsRecording read_arm_recording_csv(const std::string& path, const std::vector<std::string>& joint_names);
+// Baxter's left arm by short names (s0 ... w2): the columns of "left_" + name.
 DynamicsRecording read_recording_csv(const std::string& path,
                                      const std::vector<std::string>& joint_short_names);
 

@@ -9,6 +9,7 @@
 
 #include "purkinje/sim/acceleration_estimate.hpp"
 #include "purkinje/sim/arm_config.hpp"
+#include "purkinje/sim/arm_model.hpp"
 #include "purkinje/sim/dynamics_recording.hpp"
 
 namespace purkinje::sim {
@@ -39,6 +40,25 @@ struct ValidationOptions {
   // a torque logged with the velocity belongs to the pose the velocity belongs to.
   bool align_velocity_lag = true;
 };
+
+// The samples of one recording a model is compared on: the angles shifted to the velocity's
+// time, the velocity low-passed (zero phase) and its central difference, the ends trimmed.
+struct MotionSamples {
+  std::vector<JointVector> q, qdot, qddot, torque;
+  int velocity_lag_samples = 0;  // the shift applied to the angles
+};
+// Throws RecordingError when the recording keeps no samples after the edge trim.
+MotionSamples prepare_motion(const DynamicsRecording& recording, const ValidationOptions& options = {});
+
+// Every recording names the same joints and shares one sample period; throws RecordingError otherwise.
+void check_compatible(const std::vector<DynamicsRecording>& recordings);
+
+// One joint's modelled torque against the recorded one, sample by sample.
+JointFit score_joint(const std::vector<double>& model, const std::vector<double>& recorded);
+// Per joint, model.inverse_dynamics_nm against the recorded torque, pooled over the samples.
+std::vector<JointFit> score_model(const ArmModel& model, const std::vector<MotionSamples>& samples);
+// Per joint, the recorded torque's RMS over the samples (the scale of JointFit::rms_pct).
+std::vector<double> recorded_rms_nm(const std::vector<MotionSamples>& samples, std::size_t dof);
 
 // Joints of the dataset, in URDF order; the URDF names are "left_" + these.
 std::vector<std::string> baxter_left_arm_joints();
