@@ -14,6 +14,7 @@ find_package(Simbody QUIET)  # only for the version string in summary.json
 add_library(purkinje_app STATIC
   src/yaml_reader.cpp
   src/arm_config_file.cpp
+  src/identified_dynamics_file.cpp
   src/task_config.cpp
   src/trajectory.cpp
   src/trial_order.cpp
@@ -44,7 +45,8 @@ target_include_directories(purkinje_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(purkinje_app PUBLIC
   purkinje::rt_core purkinje::json purkinje::sim_config purkinje::hal_dds purkinje_cerebellum_bench yaml-cpp)
 if(TARGET purkinje::sim_simbody)
-  target_sources(purkinje_app PRIVATE src/in_process_arm_simbody.cpp src/sim_commands.cpp src/bench_loop.cpp src/sim_robot.cpp)
+  target_sources(purkinje_app PRIVATE src/in_process_arm_simbody.cpp src/sim_commands.cpp src/bench_loop.cpp src/sim_robot.cpp
+    src/identify_dynamics_command.cpp)
   target_link_libraries(purkinje_app PUBLIC purkinje::sim_simbody purkinje::dynamics_validation)
   target_compile_definitions(purkinje_app PUBLIC PURKINJE_WITH_SIM)
 else()

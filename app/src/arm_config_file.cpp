@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "identified_dynamics_file.hpp"
 #include "path_util.hpp"
 #include "yaml_reader.hpp"
 
@@ -51,6 +52,8 @@ sim::ArmConfig load_arm_config(const std::string& path) {
     arm.s1_assist.slope_nm_per_rad = spring->number("slope_nm_per_rad", arm.s1_assist.slope_nm_per_rad, -1e3, 1e3);
     spring->reject_unknown_keys();
   }
+  if (root.has("dynamics"))
+    arm.dynamics = load_identified_dynamics(resolve_relative_to(path, root.text("dynamics")), arm, root.origin("dynamics"));
   arm.integrator_accuracy = root.number("integrator_accuracy", arm.integrator_accuracy, 1e-12, 1e-1);
   arm.integrator_max_step_s = root.number("integrator_max_step_s", arm.integrator_max_step_s, 1e-6, 1.0);
   root.reject_unknown_keys();

@@ -11,6 +11,7 @@
 #include "soak_command.hpp"
 #ifdef PURKINJE_WITH_SIM
 #include "bench_loop.hpp"
+#include "identify_dynamics_command.hpp"
 #include "sim_commands.hpp"
 #include "sim_robot.hpp"
 #endif
@@ -139,6 +140,22 @@ int main(int argc, char** argv) {
   validate->add_flag("--json", validate_json, "Print JSON");
   validate->add_flag("--no-assist-spring", no_assist_spring, "Leave out the S1 assist spring");
   validate->add_option("--urdf", urdf, "URDF of the arm")->check(CLI::ExistingFile);
+
+  IdentifyDynamicsOptions identify;
+  identify.arm_file = default_arm_file();
+  std::size_t holdout = 0;
+  CLI::App* identify_cmd = app.add_subcommand(
+      "identify-dynamics", "Identify the arm's inertia and joint friction from recordings; score them on held-out files");
+  identify_cmd->add_option("files", identify.files, "Recording CSV files")->required()->check(CLI::ExistingFile);
+  identify_cmd->add_option("--arm", identify.arm_file, "Arm configuration (URDF, joints, assist spring)")
+      ->check(CLI::ExistingFile);
+  identify_cmd->add_option("--out", identify.out_file, "Parameter file to write (an arm's `dynamics:` names it)");
+  CLI::Option* holdout_opt =
+      identify_cmd->add_option("--holdout", holdout, "Files held out of the fit and scored (default: a quarter)")
+          ->check(CLI::Range(std::size_t{0}, std::size_t{100000}));
+  identify_cmd->add_option("--test", identify.test_files, "Files scored only, never fitted (instead of --holdout)")
+      ->check(CLI::ExistingFile);
+  identify_cmd->add_flag("--json", identify.json, "Print JSON");
 #endif
 
   try {
@@ -188,6 +205,10 @@ int main(int argc, char** argv) {
   if (bench_sim_cmd->parsed()) return bench_sim(bench_arm, bench_seconds, bench_runs, bench_json);
   if (bench_loop_cmd->parsed()) return bench_loop(loop_bench);
   if (validate->parsed()) return validate_dynamics(recordings, urdf, !no_assist_spring, validate_json);
+  if (identify_cmd->parsed()) {
+    if (*holdout_opt) identify.holdout = holdout;
+    return identify_dynamics(identify);
+  }
 #endif
   return 2;
 }

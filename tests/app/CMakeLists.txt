@@ -17,7 +17,8 @@ if(NOT TARGET purkinje::sim_simbody)
   return()
 endif()
 
-add_executable(test_app_config test_yaml_reader.cpp test_task_config.cpp test_trajectory.cpp)
+add_executable(test_app_config test_yaml_reader.cpp test_task_config.cpp test_trajectory.cpp
+  test_identified_dynamics_file.cpp)
 target_link_libraries(test_app_config PRIVATE purkinje::app GTest::gtest_main)
 target_compile_definitions(test_app_config PRIVATE PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_app_config TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)
@@ -35,7 +36,7 @@ add_dependencies(test_app_factory_baseline purkinje_controller_factory)
 gtest_discover_tests(test_app_factory_baseline TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)
 
 # Runs the built program (and the hold/position plugins it loads) in a temp folder.
-add_executable(test_app_program test_program.cpp)
+add_executable(test_app_program test_program.cpp test_identify_dynamics_program.cpp)
 target_link_libraries(test_app_program PRIVATE GTest::gtest_main)
 target_include_directories(test_app_program PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(test_app_program PRIVATE

@@ -256,6 +256,19 @@ void describe_identifiability(const Problem& p, const Chain& chain, const Weight
   }
 }
 
+// The links held at the rigid-body bound and the friction terms held at zero: within ten
+// times the bound (the barrier leaves the optimum a hair inside it).
+std::vector<std::string> at_bound(const Problem& p, const VectorXd& x, const std::vector<std::string>& joints) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < p.layout.dof; ++i)
+    if (smallest_eigenvalue(x.segment<10>(static_cast<Eigen::Index>(kParametersPerLink * i))) <
+        10.0 * p.constraints.min_eigenvalue)
+      out.push_back(joints[i] + " link");
+  for (const std::size_t k : p.constraints.nonnegative)
+    if (x[static_cast<Eigen::Index>(k)] < 1e-6) out.push_back(parameter_name(p.layout, joints, k));
+  return out;
+}
+
 IdentifiedDynamics dynamics_of(const Problem& p, const VectorXd& x, std::size_t width) {
   IdentifiedDynamics d;
   for (std::size_t i = 0; i < p.layout.dof; ++i) {
@@ -374,9 +387,11 @@ IdentificationReport identify_dynamics(const std::vector<DynamicsRecording>& fit
   report.coulomb_velocity_rad_s = p.widths_rad_s[choice.width];
   report.prior_spread = choice.spread;
   report.constraints_active = result.solution.iterations > 0;
+  if (report.constraints_active) report.at_bound = at_bound(p, result.x, report.joints);
   report.solver_iterations = result.solution.iterations;
   report.solver_converged = result.solution.converged;
   report.dynamics = dynamics_of(p, result.x, choice.width);
+  for (const ChainJoint& joint : chain.joints) report.urdf_mass_kg.push_back(joint.lumped.mass_kg);
 
   IdentifiedDynamics scored = report.dynamics;
   scored.source = "identified";

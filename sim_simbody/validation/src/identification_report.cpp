@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -91,9 +92,11 @@ std::string json_fits(const IdentificationReport& r, const std::vector<JointFit>
   return out + "}";
 }
 
+// Rounding residue (1e-70 where a symmetry makes a value zero) is written as the zero it is.
 std::string yaml_list(const std::vector<double>& values) {
   std::string out = "[";
-  for (std::size_t i = 0; i < values.size(); ++i) out += (i > 0 ? ", " : "") + number(values[i], "%.8g");
+  for (std::size_t i = 0; i < values.size(); ++i)
+    out += (i > 0 ? ", " : "") + number(std::abs(values[i]) < 1e-20 ? 0.0 : values[i], "%.8g");
   return out + "]";
 }
 
@@ -119,7 +122,8 @@ std::string format_identification_table(const IdentificationReport& r) {
       << ", both by " << r.folds << "-fold cross-validation\n"
       << "     physically consistent: "
       << (r.constraints_active ? "the free fit was not; constrained solve, " + std::to_string(r.solver_iterations) +
-                                     " iterations" + (r.solver_converged ? "" : " (stopped before tolerance)")
+                                     " Newton steps" + (r.solver_converged ? "" : " (stopped before tolerance)") +
+                                     "; at the bound: " + (r.at_bound.empty() ? "none" : joined(r.at_bound, ", "))
                                : std::string("the free fit already was"))
       << "\n\nidentifiability: " << r.inertial_parameters << " inertial parameters, " << r.base_parameters
       << " base combinations (any motion identifies no more), " << r.friction_parameters << " friction terms\n"
@@ -129,13 +133,14 @@ std::string format_identification_table(const IdentificationReport& r) {
   for (const WeakDirection& w : r.weak_directions)
     out << "    " << number(w.information_ratio, "%.2g") << " of the prior's information: "
         << (w.leading.empty() ? "(spread over many)" : joined(w.leading, ", ")) << "\n";
-  out << "  left near the URDF's value (the data narrows their spread by less than half): "
+  out << "  not pinned by the data (it narrows their spread by less than half; the prior and the bounds set them): "
       << (r.prior_held.empty() ? "none" : joined(r.prior_held, ", ")) << "\n";
 
-  out << "\nidentified, per joint: mass kg (URDF's in brackets lives in the URDF), friction\n";
+  out << "\nidentified, per joint: the link's mass (the URDF's) and the joint's friction\n";
   for (std::size_t j = 0; j < r.joints.size(); ++j) {
     const JointFriction& f = r.dynamics.friction[j];
-    out << "  " << padded(r.joints[j], 10) << " mass " << fixed(r.dynamics.links[j].mass_kg, 3, 7) << "  viscous "
+    out << "  " << padded(r.joints[j], 10) << " mass " << fixed(r.dynamics.links[j].mass_kg, 3, 7) << " kg ("
+        << fixed(j < r.urdf_mass_kg.size() ? r.urdf_mass_kg[j] : std::numeric_limits<double>::quiet_NaN(), 3, 6) << ")  viscous "
         << fixed(f.viscous_nms_per_rad, 3, 6) << " N m s/rad  Coulomb " << fixed(f.coulomb_nm, 3, 6)
         << " N m  offset " << fixed(f.offset_nm, 3, 6) << " N m\n";
   }
@@ -156,6 +161,7 @@ std::string format_identification_json(const IdentificationReport& r) {
                     ", \"prior_spread\": " + number(r.prior_spread, "%.6g") + ", \"folds\": " + std::to_string(r.folds) +
                     ", \"joint_noise_nm\": " + json_numbers(r.joint_noise_nm) +
                     ", \"constraints_active\": " + (r.constraints_active ? "true" : "false") +
+                    ", \"at_bound\": " + json_strings(r.at_bound) +
                     ", \"inertial_parameters\": " + std::to_string(r.inertial_parameters) +
                     ", \"base_parameters\": " + std::to_string(r.base_parameters) +
                     ", \"friction_parameters\": " + std::to_string(r.friction_parameters) +

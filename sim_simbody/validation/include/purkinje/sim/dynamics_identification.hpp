@@ -30,8 +30,11 @@ struct IdentificationOptions {
   // The prior's relative spread tried: how far from the URDF's scaled value a parameter may
   // plausibly lie (1 = by its own size).
   std::vector<double> prior_spreads = {0.01, 0.03, 0.1, 0.3, 1.0, 3.0};
-  // J~ >= this times 1: strictly a rigid body (mass above this fraction of the URDF's).
-  double min_pseudo_inertia_eigenvalue = 1e-6;
+  // J~ >= this times 1, J~ being scaled by the URDF link's mass and size: a body with its
+  // mass and its spread about the COM each above 1 % of the URDF's, never a point or a rod
+  // (a body in law only). Between 1e-6 and 1e-2 the Baxter recordings' held-out scores agree
+  // to 0.1 % of the recorded torque: the bound shapes the split, not the fit.
+  double min_pseudo_inertia_eigenvalue = 1e-2;
   // A recorded angle may lie this far outside its URDF <limit> (calibration, overshoot):
   // beyond it the recording is taken for one of another arm.
   double joint_range_margin_rad = 0.1;
@@ -53,11 +56,13 @@ struct IdentificationReport {
   AssistSpring spring;
 
   IdentifiedDynamics dynamics;            // the result (source left empty)
+  std::vector<double> urdf_mass_kg;       // the prior's, per link, beside the result's
   double coulomb_velocity_rad_s = 0.0;    // chosen by cross-validation
   double prior_spread = 0.0;              // chosen by cross-validation
   std::size_t folds = 0;                  // of the cross-validation
   std::vector<double> joint_noise_nm;     // the residual scale that weighted each joint
   bool constraints_active = false;        // the free minimum was not physical
+  std::vector<std::string> at_bound;      // what the solve holds there: "left_e1 link", "left_s0 viscous"
   int solver_iterations = 0;
   bool solver_converged = false;
 
@@ -67,7 +72,7 @@ struct IdentificationReport {
   std::vector<std::string> no_effect;     // standard parameters no joint torque depends on
   double condition_number = 0.0;          // weighted, scaled regressor on base parameters + friction
   std::vector<WeakDirection> weak_directions;
-  std::vector<std::string> prior_held;    // posterior spread above half the prior's
+  std::vector<std::string> prior_held;    // not pinned by the data: posterior spread above half the prior's
 
   bool held_out = false;                  // false: the scores below are on the fitted files
   std::vector<double> recorded_rms_nm;
