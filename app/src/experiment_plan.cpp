@@ -83,7 +83,7 @@ std::string task_yaml(const TaskConfig& t, const std::string& stage_dir, const s
   return y.str();
 }
 
-// The arm file with every spring `scale` times as stiff and the URDF path made absolute.
+// The arm file with every spring `scale` times as stiff and the URDF and dynamics paths made absolute.
 std::string scaled_arm_yaml(const TaskConfig& t, double scale) {
   std::ifstream in(t.arm_file);
   if (!in) throw ConfigError(t.arm_file + ": cannot read the arm configuration");
@@ -93,6 +93,8 @@ std::string scaled_arm_yaml(const TaskConfig& t, double scale) {
     if (line.rfind("urdf:", 0) == 0) {
       line = "urdf: " + fs::absolute(t.arm.urdf_path).string();
       urdf = true;
+    } else if (line.rfind("dynamics:", 0) == 0 && t.arm.dynamics) {
+      line = "dynamics: " + fs::absolute(t.arm.dynamics->source).string();
     } else if (line.rfind("  stiffness_nm_per_rad:", 0) == 0) {
       line = "  stiffness_nm_per_rad: [";
       for (std::size_t j = 0; j < t.arm.sea.size(); ++j)

@@ -160,13 +160,14 @@ std::vector<std::string> write_report(const Plan& plan, const std::vector<StageO
   md << "\n## Where our figures differ from the paper's, and why\n\n";
   for (const char* task : {"circle", "eight", "target_reaching"})
     comparison(md, out_dir, task, trials_of_stage(std::string(task) + "-cerebellar"));
-  md << "\nThe arm is a simulation, not the real Baxter: a rigid-body model from the URDF with a series spring per "
-        "joint, URDF link damping only (no friction, stiction, backlash, cable drag or sensor noise), and an exact, "
-        "known gravity model. The cerebellum learns all the torque itself, gravity included, as in the paper. Two "
+  md << "\nThe arm is a simulation, not the real Baxter: a rigid-body model on the URDF's geometry with a series "
+        "spring per joint, its link inertia and joint friction (viscous, smooth Coulomb, constant offsets) identified "
+        "from a real Baxter's recordings (docs/dynamics-validation.md; no stiction, backlash or sensor noise), and an "
+        "exact, known gravity model. The cerebellum learns all the torque itself, gravity included, as in the paper. Two "
         "position controls run beside it, both a joint PID at 1 kHz plus the model's exact gravity compensation with "
         "`sim::default_position_gains` (the most damped stable gains on the springs; the maker's Gazebo gains are "
         "unstable on them). *Ideal position control* (`position`) streams the desired positions to it: with an exact "
-        "gravity model and no friction it tracks far better than Baxter's factory controller did. *Factory* "
+        "gravity model, offsets included, it tracks far better than Baxter's factory controller did. *Factory* "
         "(`factory`) is our model of that controller: the same PID behind a first-order lag of 0.19 s on the command, "
         "the one constant that reproduces the paper's circle figure and, not fitted on them, predicts its eight and "
         "target figures within 10 % (docs/factory-baseline.md). Nothing is tuned per task: every stage runs the task "

@@ -66,6 +66,7 @@ void write_arm(JsonWriter& j, const TaskConfig& task) {
   j.field("gravity_compensation_in_torque_mode", a.gravity_compensation_in_torque_mode);
   j.key("s1_assist_spring").begin_object().field("enabled", a.s1_assist.enabled);
   j.field("offset_nm", a.s1_assist.offset_nm).field("slope_nm_per_rad", a.s1_assist.slope_nm_per_rad).end_object();
+  j.field("dynamics", a.dynamics ? a.dynamics->source : std::string("urdf"));
   j.field("initial_position_rad", a.initial_position_rad);
   j.field("control_period_s", a.control_period_s).field("integrator_accuracy", a.integrator_accuracy);
   j.field("integrator_max_step_s", a.integrator_max_step_s);

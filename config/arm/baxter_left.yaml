@@ -35,6 +35,13 @@ s1_assist_spring:
   offset_nm: 37.3
   slope_nm_per_rad: 24.3
 
+# Inertia and joint friction identified from twelve recordings of a real Baxter's left arm
+# (`purkinje identify-dynamics`, docs/dynamics-validation.md): they replace the URDF's link
+# inertial values and its 0.7 N m s/rad damping. On the three files held out of the fit they
+# miss the recorded torque by 15.0 / 3.2 / 15.8 / 3.5 % of its RMS on S0 / S1 / E0 / E1, where
+# the URDF with the spring misses by 31.1 / 4.5 / 37.6 / 12.5 %. Remove the key for the URDF's.
+dynamics: identified/baxter_left.yaml
+
 # Simbody integrator accuracy (relative). The step is capped because the hand on its SEA
 # damper is a stiff mode (about -2,900/s): uncapped, RK-Merson finds its stability edge near
 # 1.2 ms by failing 13 % of its steps; at 1 ms it takes exactly two steps a period, none failed.

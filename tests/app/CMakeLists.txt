@@ -62,8 +62,10 @@ endif()
 gtest_discover_tests(test_app_bench_program TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
 # Closed-loop learning on the simulated arm: minutes, not seconds, so labelled slow (left out
-# of the asan run; the release run keeps it).
-set(PURKINJE_LEARNING_TRIALS 100 CACHE STRING "Trials of the closed-loop learning test")
+# of the asan run; the release run keeps it). 200 trials: on the identified Baxter arm the
+# cerebellum's 10-trial window passes the factory control from trial 121 (trials.csv of
+# `run config/tasks/circle.yaml`), 80 on the URDF arm; by 200 it is 28 % below it.
+set(PURKINJE_LEARNING_TRIALS 200 CACHE STRING "Trials of the closed-loop learning test")
 add_executable(test_app_learning test_learning.cpp)
 target_link_libraries(test_app_learning PRIVATE GTest::gtest_main)
 target_include_directories(test_app_learning PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -75,7 +77,7 @@ if(TARGET purkinje_controller_cerebellar)
   add_dependencies(test_app_learning purkinje_controller_cerebellar)
 endif()
 gtest_discover_tests(test_app_learning TEST_PREFIX "app." DISCOVERY_TIMEOUT 30
-  PROPERTIES LABELS slow TIMEOUT 900)
+  PROPERTIES LABELS slow TIMEOUT 1800)
 
 # Checkpoints and --resume: runs killed with SIGKILL / SIGTERM, a reduced network, seconds each.
 add_executable(test_app_resume test_resume.cpp)

@@ -1,7 +1,7 @@
 // Closed loop: the cerebellar plugin learns the circle on the simulated arm from scratch.
 // The paper's criterion for learning is the fall of the MAE per trial (Fig. 4g, Table III);
-// here, with as few trials as still show it, the last 10 trials' MAE must be at most half
-// the first 10's. Both windows use the delay-aligned MAE, the paper's definition for the
+// here, with as few trials as still show it (PURKINJE_LEARNING_TRIALS: tests/app/CMakeLists.txt
+// says why 200), the last 10 trials' MAE must be at most half the first 10's. Both windows use the delay-aligned MAE, the paper's definition for the
 // cerebellar controller (actual vs the desired one efferent delay, 50 ms, earlier).
 // And, as the paper's Table III does, the last window must beat the factory position control
 // on the same task at the same instant (the `factory` plugin, docs/factory-baseline.md).

@@ -8,7 +8,9 @@
 // 0.132 rad. The hand-over is bumpless: after position mode the cerebellum's 50 ms efferent line
 // starts from the torque the springs carry, not from zero; a cerebellum that lost its weights
 // would score as from scratch. Hence, as the issue asks, the first trial back and the five after
-// it are no worse than the last five before the swap away.
+// it are no worse than the last five before the swap away. The curve is the URDF arm's, so the
+// test runs on it (the arm file without its identified `dynamics:`): what it checks, weights
+// that survive a swap, is the controller's, not the arm's.
 #include <gtest/gtest.h>
 
 #include <numeric>
@@ -39,6 +41,11 @@ TEST(SwapLearning, TheCerebellumKeepsWhatItLearnedAcrossASwapAwayAndBack) {
   std::string text = read_text(source + "/config/tasks/circle.yaml");
   for (std::size_t at = text.find(" ../"); at != std::string::npos; at = text.find(" ../", at + 1))
     text.replace(at + 1, 3, source + "/config/");
+  std::string arm = read_text(source + "/config/arm/baxter_left.yaml");
+  arm.replace(arm.find("urdf: ../"), 9, "urdf: " + source + "/config/");
+  arm.erase(arm.find("\ndynamics: "), arm.find('\n', arm.find("\ndynamics: ") + 1) - arm.find("\ndynamics: "));
+  text.replace(text.find("arm: " + source + "/config/arm/baxter_left.yaml"),
+               ("arm: " + source + "/config/arm/baxter_left.yaml").size(), "arm: " + dir.write("urdf_arm.yaml", arm));
   text += "switches:\n  - {trial: " + std::to_string(kLearn) + ", controller: position}\n  - {trial: " +
           std::to_string(kLearn + kAway) + ", controller: cerebellar}\n";
   const std::string task = dir.write("swap_back.yaml", text);

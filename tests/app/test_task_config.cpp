@@ -367,6 +367,7 @@ void expect_arm_file_error(const std::string& from, const std::string& to, int c
   TempDir dir;
   std::string arm = read_text(kTasks + "../arm/baxter_left.yaml");
   arm.replace(arm.find("urdf: ../"), 9, "urdf: " + kTasks + "../../config/");
+  arm.replace(arm.find("dynamics: "), 10, "dynamics: " + kTasks + "../arm/");
   ASSERT_NE(arm.find(from), std::string::npos) << from;
   arm.replace(arm.find(from), from.size(), to);
   const std::string arm_path = dir.write("arm.yaml", arm);

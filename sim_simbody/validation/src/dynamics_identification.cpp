@@ -89,8 +89,10 @@ struct Choice {
   double spread = 1.0;
 };
 
-Choice cross_validate(const Problem& p, const std::vector<double>& weights, const std::vector<double>& spreads) {
+Choice cross_validate(const Problem& p, const std::vector<double>& weights, const std::vector<double>& spreads,
+                      std::vector<CrossValidationScore>& scores) {
   Choice best;
+  scores.clear();
   double best_error = std::numeric_limits<double>::infinity();
   for (std::size_t w = 0; w < p.widths_rad_s.size(); ++w) {
     std::vector<WeightedSystem> per_segment;
@@ -104,6 +106,7 @@ Choice cross_validate(const Problem& p, const std::vector<double>& weights, cons
         rest -= held;
         error += held.residual_sq(p.solve(rest, spread).x);
       }
+      scores.push_back({p.widths_rad_s[w], spread, error});
       if (error < best_error) {
         best_error = error;
         best = {w, spread};
@@ -375,7 +378,7 @@ IdentificationReport identify_dynamics(const std::vector<DynamicsRecording>& fit
   Choice choice;
   Fit result;
   for (int round = 0; round < 2; ++round) {
-    choice = cross_validate(p, weights_of(noise), options.prior_spreads);
+    choice = cross_validate(p, weights_of(noise), options.prior_spreads, report.cross_validation);
     std::vector<const SegmentGram*> every;
     for (const SegmentGram& s : p.segments) every.push_back(&s);
     report.joint_noise_nm = noise;

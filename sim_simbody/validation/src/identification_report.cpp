@@ -1,5 +1,6 @@
 // Text forms of an IdentificationReport: a table for people, JSON for scripts, and the
 // parameter file an arm's `dynamics:` key names.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -82,6 +83,16 @@ std::string json_strings(const std::vector<std::string>& values) {
   return out + "]";
 }
 
+std::string json_cross_validation(const IdentificationReport& r) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < r.cross_validation.size(); ++i) {
+    const CrossValidationScore& s = r.cross_validation[i];
+    out += (i > 0 ? ", " : "") + std::string("{\"coulomb_velocity_rad_s\": ") + number(s.coulomb_velocity_rad_s, "%.6g") +
+           ", \"prior_spread\": " + number(s.prior_spread, "%.6g") + ", \"error\": " + number(s.error, "%.8g") + "}";
+  }
+  return out + "]";
+}
+
 std::string json_null_or(double value) { return std::isfinite(value) ? number(value, "%.6g") : "null"; }
 
 std::string json_fits(const IdentificationReport& r, const std::vector<JointFit>& fits) {
@@ -98,6 +109,17 @@ std::string yaml_list(const std::vector<double>& values) {
   for (std::size_t i = 0; i < values.size(); ++i)
     out += (i > 0 ? ", " : "") + number(std::abs(values[i]) < 1e-20 ? 0.0 : values[i], "%.8g");
   return out + "]";
+}
+
+// How much the choice mattered: the other pairs' cross-validated error above the best's.
+std::string cross_validation_spread(const IdentificationReport& r) {
+  if (r.cross_validation.size() < 2) return "";
+  double best = r.cross_validation.front().error, worst = best;
+  for (const CrossValidationScore& s : r.cross_validation) {
+    best = std::min(best, s.error);
+    worst = std::max(worst, s.error);
+  }
+  return " (the other pairs' error up to " + number(100.0 * (worst / best - 1.0), "%.2g") + " % above)";
 }
 
 }  // namespace
@@ -119,7 +141,7 @@ std::string format_identification_table(const IdentificationReport& r) {
   out << "\nfit: joints weighted by their residual (N m):";
   for (const double s : r.joint_noise_nm) out << " " << number(s, "%.3g");
   out << "\n     Coulomb sign width " << r.coulomb_velocity_rad_s << " rad/s, URDF prior spread " << r.prior_spread
-      << ", both by " << r.folds << "-fold cross-validation\n"
+      << ", both by " << r.folds << "-fold cross-validation" << cross_validation_spread(r) << "\n"
       << "     physically consistent: "
       << (r.constraints_active ? "the free fit was not; constrained solve, " + std::to_string(r.solver_iterations) +
                                      " Newton steps" + (r.solver_converged ? "" : " (stopped before tolerance)") +
@@ -159,6 +181,7 @@ std::string format_identification_json(const IdentificationReport& r) {
                     ", \"held_out\": " + (r.held_out ? "true" : "false") +
                     ", \"coulomb_velocity_rad_s\": " + number(r.coulomb_velocity_rad_s, "%.6g") +
                     ", \"prior_spread\": " + number(r.prior_spread, "%.6g") + ", \"folds\": " + std::to_string(r.folds) +
+                    ", \"cross_validation\": " + json_cross_validation(r) +
                     ", \"joint_noise_nm\": " + json_numbers(r.joint_noise_nm) +
                     ", \"constraints_active\": " + (r.constraints_active ? "true" : "false") +
                     ", \"at_bound\": " + json_strings(r.at_bound) +

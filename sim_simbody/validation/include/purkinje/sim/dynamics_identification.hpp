@@ -46,6 +46,13 @@ struct WeakDirection {
   std::vector<std::string> leading;  // its largest parameters ("left_w2 Izz"), scaled by their size
 };
 
+// One (width, spread) pair of the cross-validation: its weighted squared error on the folds left out.
+struct CrossValidationScore {
+  double coulomb_velocity_rad_s = 0.0;
+  double prior_spread = 0.0;
+  double error = 0.0;
+};
+
 struct IdentificationReport {
   std::vector<std::string> joints;
   std::vector<std::string> fit_files, test_files;
@@ -60,6 +67,7 @@ struct IdentificationReport {
   double coulomb_velocity_rad_s = 0.0;    // chosen by cross-validation
   double prior_spread = 0.0;              // chosen by cross-validation
   std::size_t folds = 0;                  // of the cross-validation
+  std::vector<CrossValidationScore> cross_validation;  // the final round's, every pair tried
   std::vector<double> joint_noise_nm;     // the residual scale that weighted each joint
   bool constraints_active = false;        // the free minimum was not physical
   std::vector<std::string> at_bound;      // what the solve holds there: "left_e1 link", "left_s0 viscous"
