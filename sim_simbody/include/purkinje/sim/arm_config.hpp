@@ -38,7 +38,7 @@ struct PidGains {
 
 // Real Baxter S1 carries a gravity-assist spring the URDF lacks; it applies
 // tau_assist = -(offset + slope * q_s1) to the link. Sign fixed on the recorded arm
-// (shared/data/baxter-real): with ArmModel's tau_ID (the torque the joint supplies),
+// (the real Baxter recordings): with ArmModel's tau_ID (the torque the joint supplies),
 // recorded S1 = tau_ID + (offset + slope q) leaves 1.3-4.5 N m RMS of 16 N m, the other
 // sign 39-42 N m. It helps: S1 must hold ~ -50 N m at q_s1 = 0 and the spring gives -37.
 struct AssistSpring {
