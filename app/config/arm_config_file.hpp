@@ -7,7 +7,7 @@
 
 namespace purkinje::app {
 
-// Relative paths (urdf) resolve against the file's folder. Throws ConfigError.
+// Relative paths (urdf, dynamics) resolve against the file's folder. Throws ConfigError.
 sim::ArmConfig load_arm_config(const std::string& path);
 
 }  // namespace purkinje::app

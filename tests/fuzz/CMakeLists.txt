@@ -17,10 +17,10 @@ function(purkinje_add_fuzzer name)
 endfunction()
 add_custom_target(purkinje_fuzz)
 
-# The task file (and the arm file it names), the trajectory files.
+# The task file (and the arm file it names, and its identified dynamics), the trajectory files.
 add_library(purkinje_fuzz_app_loaders STATIC
-  ${app_src}/config/yaml_reader.cpp ${app_src}/config/arm_config_file.cpp ${app_src}/config/task_config.cpp
-  ${app_src}/trial/trajectory.cpp)
+  ${app_src}/config/yaml_reader.cpp ${app_src}/config/arm_config_file.cpp ${app_src}/config/identified_dynamics_file.cpp
+  ${app_src}/config/task_config.cpp ${app_src}/trial/trajectory.cpp)
 target_include_directories(purkinje_fuzz_app_loaders PUBLIC ${app_src})
 target_link_libraries(purkinje_fuzz_app_loaders PUBLIC purkinje::sim_config purkinje::plugin_api yaml-cpp)
 

@@ -7,6 +7,8 @@ add_executable(sim_validation_tests
   test_acceleration_estimate.cpp
   test_dynamics_recording.cpp
   test_dynamics_validation.cpp
+  test_dynamics_identification.cpp
+  test_constrained_least_squares.cpp
 )
 target_link_libraries(sim_validation_tests PRIVATE purkinje::dynamics_validation GTest::gmock GTest::gtest_main)
 target_compile_definitions(sim_validation_tests PRIVATE

@@ -9,3 +9,11 @@ if(TARGET purkinje_controller_cerebellar)
   add_dependencies(test_app_bench_program purkinje_controller_cerebellar)
 endif()
 gtest_discover_tests(test_app_bench_program TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
+# `identify-dynamics` as a user runs it, on a pendulum whose torque is closed form (seconds).
+add_executable(test_app_identify_dynamics test_identify_dynamics.cpp)
+target_link_libraries(test_app_identify_dynamics PRIVATE GTest::gtest_main)
+target_compile_definitions(test_app_identify_dynamics PRIVATE
+  PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PURKINJE_PROGRAM="$<TARGET_FILE:purkinje>")
+add_dependencies(test_app_identify_dynamics purkinje)
+gtest_discover_tests(test_app_identify_dynamics TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)
