@@ -11,23 +11,18 @@
 #include "purkinje/json/json_string.hpp"
 #include "purkinje/sim/dynamics_identification.hpp"
 #include "purkinje/sim/urdf_chain.hpp"
+#include "report_numbers.hpp"
 
 namespace purkinje::sim {
 namespace {
+
+using detail::fixed;
+using detail::json_number;
 
 std::string number(double value, const char* format = "%.4g") {
   if (!std::isfinite(value)) return "n/a";
   char buf[64];
   std::snprintf(buf, sizeof buf, format, value);
-  return buf;
-}
-
-std::string fixed(double value, int decimals, int width) {
-  char buf[64];
-  if (std::isfinite(value))
-    std::snprintf(buf, sizeof buf, "%*.*f", width, decimals, value);
-  else
-    std::snprintf(buf, sizeof buf, "%*s", width, "n/a");
   return buf;
 }
 
@@ -93,14 +88,8 @@ std::string json_cross_validation(const IdentificationReport& r) {
   return out + "]";
 }
 
-std::string json_null_or(double value) { return std::isfinite(value) ? number(value, "%.6g") : "null"; }
-
 std::string json_fits(const IdentificationReport& r, const std::vector<JointFit>& fits) {
-  std::string out = "{";
-  for (std::size_t j = 0; j < r.joints.size(); ++j)
-    out += (j > 0 ? ", " : "") + json_string(r.joints[j]) + ": {\"rms_nm\": " + json_null_or(fits[j].rms_nm) +
-           ", \"rms_pct\": " + json_null_or(fits[j].rms_pct) + ", \"corr\": " + json_null_or(fits[j].corr) + "}";
-  return out + "}";
+  return detail::json_fits(r.joints, fits);
 }
 
 // Rounding residue (1e-70 where a symmetry makes a value zero) is written as the zero it is.
@@ -188,15 +177,15 @@ std::string format_identification_json(const IdentificationReport& r) {
                     ", \"inertial_parameters\": " + std::to_string(r.inertial_parameters) +
                     ", \"base_parameters\": " + std::to_string(r.base_parameters) +
                     ", \"friction_parameters\": " + std::to_string(r.friction_parameters) +
-                    ", \"condition_number\": " + json_null_or(r.condition_number) +
+                    ", \"condition_number\": " + json_number(r.condition_number) +
                     ", \"no_effect\": " + json_strings(r.no_effect) + ", \"weak_directions\": [";
   for (std::size_t i = 0; i < r.weak_directions.size(); ++i)
     out += (i > 0 ? ", " : "") + std::string("{\"information_ratio\": ") +
-           json_null_or(r.weak_directions[i].information_ratio) +
+           json_number(r.weak_directions[i].information_ratio) +
            ", \"leading\": " + json_strings(r.weak_directions[i].leading) + "}";
   out += "], \"prior_held\": " + json_strings(r.prior_held) + ", \"recorded_rms_nm\": {";
   for (std::size_t j = 0; j < r.joints.size(); ++j)
-    out += (j > 0 ? ", " : "") + json_string(r.joints[j]) + ": " + json_null_or(r.recorded_rms_nm[j]);
+    out += (j > 0 ? ", " : "") + json_string(r.joints[j]) + ": " + json_number(r.recorded_rms_nm[j]);
   out += "}, \"urdf\": " + json_fits(r, r.urdf) + ", \"urdf_spring\": " + json_fits(r, r.urdf_spring);
   if (!r.configured.empty()) out += ", \"configured\": " + json_fits(r, r.configured);
   out += ", \"identified\": " + json_fits(r, r.identified) +

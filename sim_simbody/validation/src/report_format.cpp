@@ -6,37 +6,16 @@
 
 #include "purkinje/json/json_string.hpp"
 #include "purkinje/sim/dynamics_validation.hpp"
+#include "report_numbers.hpp"
 
 namespace purkinje::sim {
 namespace {
 
-std::string fixed(double value, int decimals, int width) {
-  char buf[64];
-  if (std::isfinite(value))
-    std::snprintf(buf, sizeof buf, "%*.*f", width, decimals, value);
-  else
-    std::snprintf(buf, sizeof buf, "%*s", width, "n/a");
-  return buf;
-}
-
-// JSON has no NaN: an undefined figure is null.
-std::string json_number(double value) {
-  if (!std::isfinite(value)) return "null";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", value);
-  return buf;
-}
-
+using detail::fixed;
+using detail::json_number;
 
 std::string json_fits(const ValidationReport& report, const std::vector<JointFit>& fits) {
-  std::string out = "{";
-  for (std::size_t j = 0; j < report.joints.size(); ++j) {
-    if (j > 0) out += ", ";
-    out += json_string(report.joints[j]) + ": {\"rms_nm\": " + json_number(fits[j].rms_nm) +
-           ", \"rms_pct\": " + json_number(fits[j].rms_pct) +
-           ", \"corr\": " + json_number(fits[j].corr) + "}";
-  }
-  return out + "}";
+  return detail::json_fits(report.joints, fits);
 }
 
 }  // namespace
