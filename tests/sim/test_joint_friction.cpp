@@ -31,13 +31,6 @@ ArmConfig pendulum_with(const JointFriction& friction, const std::string& file, 
   return c;
 }
 
-JointCommand zero_torque() {
-  JointCommand c;
-  c.mode = CommandMode::kTorque;
-  c.dof = 1;
-  return c;
-}
-
 TEST(JointFriction, FreeSwingLosesTheWorkOfItsFriction) {
   const JointFriction f{.viscous_nms_per_rad = 0.05, .coulomb_nm = 0.1, .coulomb_velocity_rad_s = 0.05,
                         .offset_nm = 0.2};
@@ -52,7 +45,7 @@ TEST(JointFriction, FreeSwingLosesTheWorkOfItsFriction) {
   const auto power = [&](double qdot) { return (f.viscous_nms_per_rad * qdot + f.coulomb_nm * std::tanh(qdot / f.coulomb_velocity_rad_s)) * qdot; };
   double previous = power(s.velocity_rad_s[0]), work_j = 0.0;
   for (int k = 0; k < 1500; ++k) {  // 3 s, two swings
-    ASSERT_TRUE(arm.write(zero_torque()));
+    ASSERT_TRUE(arm.write(test::zero_torque()));
     arm.read(s);
     const double now = power(s.velocity_rad_s[0]);
     work_j += 0.5 * (previous + now) * 0.002;
@@ -73,7 +66,7 @@ TEST(JointFriction, OffsetAloneIsConservative) {
   q0[0] = 1.0;
   arm.reset(q0);
   const double e0 = arm.mechanical_energy_j();
-  for (int k = 0; k < 1500; ++k) ASSERT_TRUE(arm.write(zero_torque()));
+  for (int k = 0; k < 1500; ++k) ASSERT_TRUE(arm.write(test::zero_torque()));
   EXPECT_LT(std::abs(arm.mechanical_energy_j() - e0), 1e-4 * kM * kGravity_m_s2 * kL);
 }
 
@@ -88,7 +81,7 @@ TEST(JointFriction, ViscousSwingDecaysAtItsClosedFormRate) {
   std::vector<double> peaks_t, peaks_q;
   double q_prev2 = 0.0, q_prev = q0[0], t_prev = 0.0;
   for (int k = 0; k < 2500; ++k) {  // 5 s
-    ASSERT_TRUE(arm.write(zero_torque()));
+    ASSERT_TRUE(arm.write(test::zero_torque()));
     arm.read(s);
     if (k > 0 && q_prev > q_prev2 && q_prev >= s.position_rad[0]) {
       peaks_t.push_back(t_prev);
@@ -114,7 +107,7 @@ TEST(JointFriction, IdentifiedInertiaAndOffsetReplaceTheUrdfsInSimAndModel) {
   EXPECT_NEAR(arm.model().holding_torque_nm(q)[0], 2.0 * kM * kGravity_m_s2 * kL * std::sin(0.7) + 0.3, 1e-9);
   EXPECT_EQ(arm.model().chain().joints[0].damping_nms_per_rad, 0.0);  // the friction replaces the damping
   arm.reset(q);
-  JointCommand hold = zero_torque();
+  JointCommand hold = test::zero_torque();
   hold.torque_nm[0] = arm.model().holding_torque_nm(q)[0];
   for (int k = 0; k < 500; ++k) ASSERT_TRUE(arm.write(hold));
   JointState s;

@@ -20,25 +20,18 @@ ArmConfig pendulum(const std::string& file) {
   return c;
 }
 
-JointCommand zero_torque() {
-  JointCommand c;
-  c.mode = CommandMode::kTorque;
-  c.dof = 1;
-  return c;
-}
-
 TEST(Perturbation, PushHoldsThePendulumAtTanQEqualsFOverMg) {
   SimbodyArm arm(pendulum("push.urdf"));
   arm.begin_trial();
   // -x force: the tip of a pendulum rotating about +y moves toward -x for q > 0.
   arm.set_push(Push{{-4.0, 0.0, 0.0}, 0.0, 100.0});
-  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(test::zero_torque()));
   JointState s;
   arm.read(s);
   EXPECT_NEAR(s.position_rad[0], std::atan(4.0 / kGravity_m_s2), 1e-3);
   // Outside its window the push is gone: the pendulum swings back toward q = 0.
   arm.set_push(Push{{-4.0, 0.0, 0.0}, 0.0, 0.0});
-  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(test::zero_torque()));
   arm.read(s);
   EXPECT_NEAR(s.position_rad[0], 0.0, 1e-3);
 }
@@ -51,14 +44,14 @@ TEST(Perturbation, BlockStopsTheTipAndReportsTheBalancingForce) {
   // Wall at x = -0.1 m facing +x: the tip (x = -L sin q) rests against it near
   // sin q = 0.2; there the wall's force balances gravity: F cos q = m g sin q.
   arm.set_block(Block{{-0.1, 0.0, 0.0}, {-1.0, 0.0, 0.0}, 1e5, 200.0});
-  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(test::zero_torque()));
   JointState s;
   arm.read(s);
   const double qs = s.position_rad[0];
   EXPECT_NEAR(std::sin(qs), 0.2, 1e-3);  // penetration m g sin q / k ~ 2e-5 m
   EXPECT_NEAR(arm.contact_force_n(), kGravity_m_s2 * std::tan(qs), 1e-3);
   arm.set_block(std::nullopt);
-  ASSERT_TRUE(arm.write(zero_torque()));
+  ASSERT_TRUE(arm.write(test::zero_torque()));
   EXPECT_EQ(arm.contact_force_n(), 0.0);
 }
 
@@ -66,7 +59,7 @@ TEST(Perturbation, ElasticBandPullsTowardItsAnchor) {
   SimbodyArm arm(pendulum("band.urdf"));
   // Zero rest length, anchor 1 m along -x at the bob's rest height: it pulls the bob over.
   arm.set_elastic_band(ElasticBand{{-1.0, 0.0, -0.5}, 20.0, 0.0});
-  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(test::zero_torque()));
   JointState s;
   arm.read(s);
   // Moment balance about the hinge: tip p = (-L sin q, 0, -L cos q), force k (a - p),
@@ -85,7 +78,7 @@ TEST(Perturbation, GuideHeldStillPullsLikeAZeroLengthSpringAndReportsItsForce) {
   // statics of the elastic band test with zero rest length, k = 20 N/m.
   const std::array<double, 3> hand{-1.0, 0.0, -0.5};
   arm.set_guide(Guide{hand, hand, 0.0, 100.0, 20.0, 1.0});
-  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(test::zero_torque()));
   JointState s;
   arm.read(s);
   const double L = 0.5, k = 20.0, q = s.position_rad[0];
@@ -108,13 +101,13 @@ TEST(Perturbation, GuideActsOnlyInItsWindowAndItsHandMovesAlongThePath) {
   arm.begin_trial();
   // Window [0.201 s, 0.401 s), off the 2 ms grid: periods 101..200 of the first 250.
   arm.set_guide(Guide{{-0.2, 0.0, -0.5}, {0.2, 0.0, -0.5}, 0.201, 0.2, 50.0, 0.0});
-  for (int i = 0; i < 100; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  for (int i = 0; i < 100; ++i) ASSERT_TRUE(arm.write(test::zero_torque()));
   EXPECT_EQ(arm.interaction_forces().guide.acting_samples, 0u);  // t = 0.2 s: not yet
   // At 0.202 s the hand has moved 0.4 m * 1 ms / 0.2 s = 2 mm along the path toward the bob
   // (at rest at x = 0 until the pull began 1 ms ago): k * 0.198 m = 9.9 N, not the start's 10 N.
-  ASSERT_TRUE(arm.write(zero_torque()));
+  ASSERT_TRUE(arm.write(test::zero_torque()));
   EXPECT_NEAR(arm.guide_force_n(), 50.0 * 0.198, 0.02);
-  for (int i = 101; i < 250; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  for (int i = 101; i < 250; ++i) ASSERT_TRUE(arm.write(test::zero_torque()));
   EXPECT_EQ(arm.guide_force_n(), 0.0);  // t = 0.5 s: the hand let go at 0.401 s
   EXPECT_EQ(arm.interaction_forces().guide.acting_samples, 100u);
   arm.begin_trial();  // a new trial's statistics start empty
@@ -129,7 +122,7 @@ TEST(Perturbation, BlockForceStatisticsFollowTheContact) {
   arm.reset(q);
   arm.begin_trial();
   arm.set_block(Block{{-0.1, 0.0, 0.0}, {-1.0, 0.0, 0.0}, 1e5, 200.0});
-  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(test::zero_torque()));
   const ForceStats& b = arm.interaction_forces().block;
   // It falls for a while before it touches, then stays on the wall: in contact at the end,
   // the impact's peak above the resting force, the resting force m g tan q.

@@ -79,4 +79,12 @@ inline JointCommand position_command(const JointVector& q) {
   return c;
 }
 
+// No motor torque on the pendulum's one joint.
+inline JointCommand zero_torque() {
+  JointCommand c;
+  c.mode = CommandMode::kTorque;
+  c.dof = 1;
+  return c;
+}
+
 }  // namespace purkinje::sim::test

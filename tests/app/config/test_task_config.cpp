@@ -14,16 +14,10 @@
 namespace purkinje::app {
 namespace {
 
+using testing::read_text;
 using testing::TempDir;
 
 const std::string kTasks = std::string(PURKINJE_SOURCE_DIR) + "/config/tasks/";
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // circle.yaml with absolute paths (so a copy in a temp dir still finds its files) and a
 // line replaced: a user's one-line mistake.
