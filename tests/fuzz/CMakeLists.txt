@@ -31,6 +31,9 @@ target_compile_definitions(fuzz_task_config PRIVATE PURKINJE_CONFIG_DIR="${PROJE
 purkinje_add_fuzzer(trajectory)
 target_link_libraries(fuzz_trajectory PRIVATE purkinje_fuzz_app_loaders)
 
+purkinje_add_fuzzer(identified_dynamics)
+target_link_libraries(fuzz_identified_dynamics PRIVATE purkinje_fuzz_app_loaders)
+
 # The URDF chain: urdfdom and Simbody's small-matrix headers (SimTKcommon), no Simbody model.
 if(PURKINJE_BUILD_SIM)
   find_package(Simbody REQUIRED)

@@ -10,7 +10,7 @@ case "$seconds" in ''|*[!0-9]*) echo "fuzz: SECONDS_PER_TARGET: expected a whole
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 status=0
-for target in task_config urdf trajectory dds_state dds_config weights checkpoint recording; do
+for target in task_config identified_dynamics urdf trajectory dds_state dds_config weights checkpoint recording; do
   bin="$build/bin/fuzz_$target"
   if [ ! -x "$bin" ]; then
     echo "fuzz: $bin: not built (cmake --preset fuzz && cmake --build --preset fuzz)" >&2

@@ -1,0 +1,2 @@
+joints: [left_s0]
+links: []
