@@ -16,6 +16,7 @@ find_package(Simbody QUIET)  # only for the version string in summary.json
 add_library(purkinje_app_config STATIC
   config/yaml_reader.cpp
   config/arm_config_file.cpp
+  config/identified_dynamics_file.cpp
   config/task_config.cpp
   config/dds_config_file.cpp
   config/config_paths.cpp
@@ -88,7 +89,7 @@ add_library(purkinje_app_experiment STATIC
   experiment/sweep_command.cpp)
 target_link_libraries(purkinje_app_experiment PUBLIC purkinje_app_run)
 
-# tools/: plugins, bench, soak, ctl, sim-robot, validate-dynamics.
+# tools/: plugins, bench, soak, ctl, sim-robot, validate-dynamics, identify-dynamics.
 add_library(purkinje_app_tools STATIC
   tools/tools_cli.cpp
   tools/commands.cpp
@@ -101,7 +102,7 @@ add_library(purkinje_app_tools STATIC
 target_link_libraries(purkinje_app_tools PUBLIC purkinje_app_run purkinje::cerebellum)
 if(TARGET purkinje::sim_simbody)
   target_sources(purkinje_app_tools PRIVATE tools/sim_commands.cpp tools/bench_loop.cpp tools/sim_robot.cpp
-    tools/sim_robot_state.cpp)
+    tools/sim_robot_state.cpp tools/identify_dynamics.cpp)
   target_link_libraries(purkinje_app_tools PUBLIC purkinje::dynamics_validation)
 endif()
 

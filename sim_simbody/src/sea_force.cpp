@@ -37,6 +37,14 @@ double spring_torque_nm(const ActuatorInputs& in, const ArmBodies& bodies, const
   return in.sea[j].stiffness_nm_per_rad * deflection;
 }
 
+double joint_friction_on_link_nm(const ActuatorInputs& in, std::size_t j, double qdot_rad_s) {
+  return -friction_torque_nm(in.friction[j], qdot_rad_s);
+}
+
+double joint_load_energy_j(const ActuatorInputs& in, std::size_t j, double q_rad) {
+  return in.friction[j].offset_nm * q_rad;
+}
+
 double rotor_kinetic_energy_j(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s) {
   double energy_j = 0.0;
   for (std::size_t j = 0; j < in.dof; ++j) {
@@ -96,7 +104,8 @@ std::array<StiffJoint, kMaxJoints> stiff_joints(const ActuatorInputs& in, const 
     StiffJoint& jt = joints[j];
     jt.q = q0 + bodies.link_qu[j];
     jt.mobility = u0 + bodies.link_qu[j];
-    jt.link_damping_nms_per_rad = in.link_damping_nms_per_rad[j];
+    jt.link_damping_nms_per_rad =
+        in.link_damping_nms_per_rad[j] + friction_slope_nms_per_rad(in.friction[j], s.getU()[jt.mobility]);
     if (static_cast<int>(j) == in.assist_index) jt.assist_slope_nm_per_rad = in.assist.slope_nm_per_rad;
     if (!in.has_rotor(j)) continue;
     jt.rotor = z0 + bodies.rotor_z[j];
@@ -133,7 +142,7 @@ void SeaForce::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec
     const int l = b.link_qu[j];
     const double q = q_all[l];
     const double qdot = u_all[l];
-    double link_torque = -in.link_damping_nms_per_rad[j] * qdot;
+    double link_torque = -in.link_damping_nms_per_rad[j] * qdot + joint_friction_on_link_nm(in, j, qdot);
     if (in.has_rotor(j)) {
       const int r = b.rotor_z[j];
       const double sea_torque = in.sea[j].stiffness_nm_per_rad * (z[r] - q) +
@@ -172,6 +181,7 @@ SimTK::Real SeaForce::calcPotentialEnergy(const SimTK::State& s) const {
   double energy_j = 0.0;
   for (std::size_t j = 0; j < in.dof; ++j) {
     const double q = b.links[j].getOneQ(s, 0);
+    energy_j += joint_load_energy_j(in, j, q);
     if (in.has_rotor(j)) {
       const double deflection = b.rotor_angle_rad(s, j) - q;
       energy_j += 0.5 * in.sea[j].stiffness_nm_per_rad * deflection * deflection;

@@ -19,3 +19,11 @@ target_compile_definitions(test_app_sim_robot PRIVATE
 add_dependencies(test_app_sim_robot purkinje)
 gtest_discover_tests(test_app_sim_robot TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/dds/cyclonedds-loopback.xml" TIMEOUT 240)
+
+# `identify-dynamics` as a user runs it, on a pendulum whose torque is closed form (seconds).
+add_executable(test_app_identify_dynamics test_identify_dynamics.cpp)
+target_link_libraries(test_app_identify_dynamics PRIVATE GTest::gtest_main)
+target_compile_definitions(test_app_identify_dynamics PRIVATE
+  PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PURKINJE_PROGRAM="$<TARGET_FILE:purkinje>")
+add_dependencies(test_app_identify_dynamics purkinje)
+gtest_discover_tests(test_app_identify_dynamics TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)
