@@ -111,6 +111,18 @@ std::string format_speed(double x) {
   return s.str();
 }
 
+std::string format_number(double x) {
+  std::ostringstream s;
+  s << x;  // 6 significant digits
+  return s.str();
+}
+
+// The sample's line in the position file.
+std::string line_of(const Trajectory& trajectory, std::size_t i) {
+  return i < trajectory.position_line.size() ? std::to_string(trajectory.position_line[i])
+                                             : "sample " + std::to_string(i + 1);
+}
+
 }  // namespace
 
 void check_velocity_limits(const Trajectory& trajectory, const std::string& position_path,
@@ -127,11 +139,9 @@ void check_velocity_limits(const Trajectory& trajectory, const std::string& posi
       if (!(limit > 0.0)) continue;
       const double speed = std::abs(b[j] - a[j]) / trajectory.sample_period_s;
       if (speed <= kVelocityLimitRejectRatio * limit) continue;
-      const std::string line = i < trajectory.position_line.size() ? std::to_string(trajectory.position_line[i])
-                                                                     : "sample " + std::to_string(i + 1);
       std::ostringstream ratio;
       ratio << kVelocityLimitRejectRatio;
-      throw ConfigError(position_path + ":" + line + ": " + joint_names[j] + " steps at " + format_speed(speed) +
+      throw ConfigError(position_path + ":" + line_of(trajectory, i) + ": " + joint_names[j] + " steps at " + format_speed(speed) +
                         " from the sample before, expected at most " +
                         format_speed(kVelocityLimitRejectRatio * limit) + " (" + ratio.str() +
                         " x the URDF's <limit velocity> " + format_speed(limit) + ")");
@@ -139,16 +149,39 @@ void check_velocity_limits(const Trajectory& trajectory, const std::string& posi
   }
 }
 
-void check_velocity_limits(const Trajectory& trajectory, const TaskConfig& task) {
+void check_position_limits(const Trajectory& trajectory, const std::string& position_path,
+                           const std::vector<std::string>& joint_names, const std::vector<double>& lower_rad,
+                           const std::vector<double>& upper_rad) {
+  const std::size_t joints = std::min({trajectory.dof, joint_names.size(), lower_rad.size(), upper_rad.size()});
+  const double m = kPositionLimitMarginRad;
+  for (std::size_t i = 0; i < trajectory.samples.size(); ++i) {
+    const JointVector& q = trajectory.samples[i].position_rad;
+    for (std::size_t j = 0; j < joints; ++j) {
+      const bool low = q[j] < lower_rad[j] + m;
+      if (!low && q[j] <= upper_rad[j] - m) continue;
+      const std::string bound = low ? "at least " + format_number(lower_rad[j] + m) : "at most " + format_number(upper_rad[j] - m);
+      throw ConfigError(position_path + ":" + line_of(trajectory, i) + ": " + joint_names[j] + " = " +
+                        format_number(q[j]) + " rad, expected " + bound + " rad (the URDF's <limit " +
+                        (low ? "lower> " + format_number(lower_rad[j]) : "upper> " + format_number(upper_rad[j])) +
+                        " rad " + (low ? "plus" : "less") + " a " + format_number(m) + " rad margin)");
+    }
+  }
+}
+
+void check_joint_limits(const Trajectory& trajectory, const TaskConfig& task) {
 #ifdef PURKINJE_WITH_SIM
-  std::vector<double> limits;
+  std::vector<double> velocity, lower, upper;
   try {
-    for (const sim::ChainJoint& j : sim::load_urdf_chain(task.arm.urdf_path, task.arm.base_link, task.arm.joints).joints)
-      limits.push_back(j.velocity_rad_s);
+    for (const sim::ChainJoint& j : sim::load_urdf_chain(task.arm.urdf_path, task.arm.base_link, task.arm.joints).joints) {
+      velocity.push_back(j.velocity_rad_s);
+      lower.push_back(j.lower_rad);
+      upper.push_back(j.upper_rad);
+    }
   } catch (const UrdfError& e) {
     throw ConfigError(task.arm_file + ": " + e.what());
   }
-  check_velocity_limits(trajectory, task.position_path, task.arm.joints, limits);
+  check_velocity_limits(trajectory, task.position_path, task.arm.joints, velocity);
+  check_position_limits(trajectory, task.position_path, task.arm.joints, lower, upper);
 #else
   (void)trajectory;
   (void)task;

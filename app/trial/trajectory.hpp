@@ -57,9 +57,21 @@ inline constexpr double kVelocityLimitRejectRatio = 1.5;
 void check_velocity_limits(const Trajectory& trajectory, const std::string& position_path,
                            const std::vector<std::string>& joint_names,
                            const std::vector<double>& velocity_limit_rad_s);
-// The same with the task's URDF <limit velocity> (a bad URDF: ConfigError). A build without the
+// How far inside each joint's URDF <limit lower/upper> every sample must stay. The arm tracks
+// the trajectory with an error: before learning, the paper's cerebellar controller is off by
+// 0.115-0.165 rad on average (Tables III-IV, initial stage) and the factory position control by
+// 0.077 rad (circle), so a desired position within 0.1 rad of a limit drives the arm into it.
+// The paper's own tasks keep at least 0.64 rad away (e1's lower limit, the circle).
+inline constexpr double kPositionLimitMarginRad = 0.1;
+
+// Every sample against [lower + kPositionLimitMarginRad, upper - kPositionLimitMarginRad] per
+// joint. Throws ConfigError naming file:line, the joint, the value and the limit.
+void check_position_limits(const Trajectory& trajectory, const std::string& position_path,
+                           const std::vector<std::string>& joint_names, const std::vector<double>& lower_rad,
+                           const std::vector<double>& upper_rad);
+// Both checks with the task's URDF <limit> (a bad URDF: ConfigError). A build without the
 // simulator has no URDF reader: it checks nothing.
-void check_velocity_limits(const Trajectory& trajectory, const TaskConfig& task);
+void check_joint_limits(const Trajectory& trajectory, const TaskConfig& task);
 
 // Min/max of desired q and qdot per joint over every sample of the task.
 ReferenceEnvelope reference_envelope(const Trajectory& trajectory);

@@ -21,6 +21,7 @@
 #include "run/run_hardware.hpp"
 #include "run/run_input.hpp"
 #include "run/task_run.hpp"
+#include "run_on_mock.hpp"
 #include "temp_dir.hpp"
 #include "trial/trajectory.hpp"
 
@@ -29,11 +30,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kCircle = std::string(PURKINJE_SOURCE_DIR) + "/config/tasks/circle.yaml";
-// Baxter's joint torque limits (s0..w2), as its URDF gives them.
-const JointVector kBaxterEffortNm = {50, 50, 50, 50, 15, 15, 15};
+const std::string kCircle = testing::kCircleTask;
 
+using testing::EveryTwoTrials;
+using testing::hold_on_circle;
+using testing::mock_at_start;
+using testing::run_steps;
 using testing::TempDir;
+using testing::text_of;
 
 std::vector<std::vector<std::string>> csv_rows(const fs::path& path) {
   std::ifstream in(path);
@@ -45,57 +49,6 @@ std::vector<std::vector<std::string>> csv_rows(const fs::path& path) {
     rows.push_back(cells);
   }
   return rows;
-}
-
-std::string text_of(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// The mock with the task's joints, standing at the first trial's start.
-hal::MockHardware mock_at_start(const RunInput& in, std::vector<CommandMode> modes = {CommandMode::kPosition,
-                                                                                         CommandMode::kTorque}) {
-  hal::MockHardware mock(in.trajectory.dof, in.task.arm.joints, kBaxterEffortNm, true, std::move(modes),
-                         in.task.sample_period_s);
-  JointState start;
-  start.dof = in.trajectory.dof;
-  start.position_rad = in.start().position_rad;
-  mock.set_state(start);
-  return mock;
-}
-
-RunOptions hold_on_circle(std::uint64_t trials, const fs::path& out) {
-  RunOptions o;
-  o.task_path = kCircle;
-  o.controller = "hold";
-  o.trials = trials;
-  o.out_dir = out.string();
-  return o;
-}
-
-// Checkpoints every 2 trials, and ends the run (as `ctl stop` does) after `stop_after` trials.
-class EveryTwoTrials final : public RunHooks {
- public:
-  explicit EveryTwoTrials(std::uint64_t stop_after) : stop_after_(stop_after) {}
-  void adjust_task(TaskConfig& task) override { task.checkpoint_every_trials = 2; }
-  bool after_trial(std::uint64_t trials_done, const RunTotals&) override { return trials_done < stop_after_; }
-
- private:
-  std::uint64_t stop_after_;
-};
-
-int run_steps(const RunOptions& options, std::vector<CommandMode> modes = {CommandMode::kPosition,
-                                                                            CommandMode::kTorque}) {
-  RunInput input = read_run_input(options);
-  hal::MockHardware mock = mock_at_start(input, std::move(modes));
-  RunHardware hardware = given_hardware(mock);
-  TaskRun run(std::move(input), hardware);
-  run.open_outputs();
-  run.run_trials();
-  run.finish();
-  return run.exit_code();
 }
 
 TEST(RunSteps, TheInputTakesTheOptionsOverTheTask) {
@@ -197,6 +150,31 @@ TEST(RunSteps, AControllerTheHalCannotRunIsAUsageErrorBeforeAnyFile) {
   } catch (const std::exception& e) {
     EXPECT_EQ(exit_code_for(e), kExitUsage) << e.what();
     EXPECT_NE(std::string(e.what()).find("position"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "run"));
+}
+
+// A trajectory that creeps (0.0003 rad a sample, 0.15 rad/s: no jump) past s0's URDF limit
+// 1.70168 rad is refused at step 1, before any hardware: the first sample past
+// 1.70168 - kPositionLimitMarginRad (0.1) = 1.60168 rad is 1.5 + 0.0003 k with k = 339 (1.6017), on line 340.
+TEST(RunSteps, ATrajectoryCreepingPastAJointLimitIsRefusedBeforeTheHardware) {
+  TempDir dir;
+  std::string samples;
+  for (int k = 0; k < 1000; ++k) samples += std::to_string(1.5 + 0.0003 * k) + " -0.2 0 1.0 0 0.5 0\n";
+  const std::string trajectory = dir.write("creep.txt", samples);
+  std::string task = text_of(kCircle);
+  task.replace(task.find("../arm/"), 7, std::string(PURKINJE_SOURCE_DIR) + "/config/arm/");
+  const std::size_t position = task.find("  position: ");
+  task.replace(position, task.find('\n', task.find("  velocity: ")) - position, "  position: " + trajectory);
+  RunOptions o = hold_on_circle(1, dir.path() / "run");
+  o.task_path = dir.write("creep.yaml", task);
+  try {
+    read_run_input(o);
+    FAIL() << "a trajectory past s0's limit was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), trajectory + ":340: left_s0 = 1.6017 rad, expected at most 1.60168 rad "
+                                     "(the URDF's <limit upper> 1.70168 rad less a 0.1 rad margin)");
+    EXPECT_EQ(exit_code_for(e), kExitUsage);
   }
   EXPECT_FALSE(fs::exists(dir.path() / "run"));
 }

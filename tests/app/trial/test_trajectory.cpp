@@ -152,14 +152,53 @@ TEST(TrajectoryVelocity, SegmentBoundariesAreNotSteps) {
   EXPECT_EQ(velocity_error(t, path), "");
 }
 
-// The paper's tasks, run on the real Baxter: e1 at 1.79 rad/s (1.19 x the URDF's 1.5) is kept.
+// The paper's tasks, run on the real Baxter: e1 at 1.79 rad/s (1.19 x the URDF's 1.5) is kept,
+// and every sample of theirs (and of the unseen Lissajous) is 0.64 rad or more inside the limits.
 TEST(TrajectoryVelocity, ThePapersTasksPass) {
-  for (const char* name : {"circle.yaml", "eight.yaml", "target_reaching.yaml"}) {
+  for (const char* name : {"circle.yaml", "eight.yaml", "target_reaching.yaml", "unseen.yaml"}) {
     const TaskConfig task = load_task(std::string(PURKINJE_SOURCE_DIR) + "/config/tasks/" + name);
     const Trajectory t = make_trajectory(task.position_path, task.velocity_path, task.sample_period_s,
                                          task.samples_per_trial, task.segments);
-    EXPECT_NO_THROW(check_velocity_limits(t, task)) << name;
+    EXPECT_NO_THROW(check_joint_limits(t, task)) << name;
   }
+}
+
+// baxter.urdf's <limit lower/upper>, rad.
+const std::vector<double> kBaxterLower = {-1.70167993878, -2.147, -3.05417993878, -0.05, -3.059, -1.57079632679, -3.059};
+const std::vector<double> kBaxterUpper = {1.70167993878, 1.047, 3.05417993878, 2.618, 3.059, 2.094, 3.059};
+
+// 1000 samples standing at e1 = 1.0 but the last, on line 1000, at `last_e1`.
+Trajectory last_e1_at(const TempDir& dir, double last_e1) {
+  std::string text;
+  for (int k = 0; k < 999; ++k) text += "-0.7 -0.2 0 1.0 0 0.5 0\n";
+  text += "-0.7 -0.2 0 " + std::to_string(last_e1) + " 0 0.5 0\n";
+  return make_trajectory(dir.write("e1.txt", text), "", 0.002, 1000, 1);
+}
+
+std::string position_error(const Trajectory& t) {
+  try {
+    check_position_limits(t, "e1.txt", kBaxterLeft, kBaxterLower, kBaxterUpper);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// e1's lower limit is -0.05 rad: with the 0.1 rad margin a sample must be at least 0.05 rad.
+// Every sample is checked, the last as the first.
+TEST(TrajectoryPosition, ASampleInsideTheMarginOfALimitNamesFileLineJointValueAndLimit) {
+  TempDir dir;
+  EXPECT_EQ(position_error(last_e1_at(dir, 0.04)),
+            "e1.txt:1000: left_e1 = 0.04 rad, expected at least 0.05 rad (the URDF's <limit lower> -0.05 rad "
+            "plus a 0.1 rad margin)");
+  EXPECT_EQ(position_error(last_e1_at(dir, -0.3)).rfind("e1.txt:1000: left_e1 = -0.3 rad, expected at least", 0), 0u);
+}
+
+TEST(TrajectoryPosition, ASampleOnTheMarginIsKept) {
+  TempDir dir;
+  EXPECT_EQ(position_error(last_e1_at(dir, 0.06)), "");
+  EXPECT_EQ(position_error(last_e1_at(dir, 2.5)), "");  // upper 2.618 - 0.1 = 2.518
+  EXPECT_NE(position_error(last_e1_at(dir, 2.53)), "");
 }
 
 }  // namespace
