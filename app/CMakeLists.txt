@@ -57,6 +57,7 @@ add_library(purkinje_app_run STATIC
   run/controller_factory.cpp
   run/run_events.cpp
   run/start_approach.cpp
+  run/run_folder.cpp
   run/checkpoint.cpp
   run/checkpoint_resume.cpp
   run/trials_csv.cpp

@@ -17,7 +17,7 @@ bool is_one_of(const std::exception& e) noexcept {
 
 int exit_code_for(const std::exception& e) noexcept {
   return is_one_of<ConfigError, ParameterError, PluginError, UrdfError, SimulationError, WeightsFileError,
-                   CheckpointError, RecordingError, NoSimulatorError, SwitchError>(e)
+                   CheckpointError, RecordingError, NoSimulatorError, SwitchError, RunFolderError>(e)
              ? kExitUsage
              : kExitFailure;
 }

@@ -202,7 +202,7 @@ class StageRunner {
 
   void start(std::size_t i) {
     const Stage& s = plan_.stages[i];
-    std::vector<std::string> args = {"run", (fs::path(dirs_[i]) / "task.yaml").string(), "--out", dirs_[i], "--telemetry",
+    std::vector<std::string> args = {"run", (fs::path(dirs_[i]) / "task.yaml").string(), "--out", dirs_[i], "--replace", "--telemetry",
                                      s.telemetry_trials.empty() ? "none" : join(s.telemetry_trials)};
     const std::size_t slot = free_slot();
     const int cpu = jobs_ > 1 && !cpus_.empty() ? cpus_[slot % cpus_.size()] : -1;

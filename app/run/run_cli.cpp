@@ -26,7 +26,8 @@ struct RunCommandLine {
 
 // --resume takes none of the options that start a run; a run needs a task or --resume.
 int check_and_run(RunCommandLine& c) {
-  for (const char* own : {"--controller", "--trials", "--seed", "--out", "--telemetry", "--realtime", "--hal", "--dds-config"})
+  for (const char* own : {"--controller", "--trials", "--seed", "--out", "--replace", "--telemetry", "--realtime", "--hal",
+                           "--dds-config"})
     if (!c.run.resume_dir.empty() && c.command->count(own) > 0) {
       std::fprintf(stderr, "purkinje: run: --resume continues the run as it was started (its run-record.txt); "
                    "expected no %s\n", own);
@@ -59,6 +60,7 @@ void add_run_commands(CLI::App& app) {
   c->trials_option = cmd->add_option("--trials", c->trials, "Number of trials (default: the task's)")
                          ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1'000'000}));
   cmd->add_option("--out", run.out_dir, "Output folder (default: runs/<task>-<controller>-<timestamp>)");
+  cmd->add_flag("--replace", run.replace, "Delete the outputs an earlier run left in --out (else such a folder is refused)");
   c->seed_option = cmd->add_option("--seed", c->seed, "Seed (default: the task's)");
   cmd->add_option("--telemetry", c->telemetry, "Which trials go to telemetry.csv: first-last, all, none or a list 0,249,499")
       ->check(CLI::IsMember({"first-last", "all", "none"}) | CLI::Validator(

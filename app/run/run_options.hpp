@@ -33,6 +33,7 @@ struct RunOptions {
   std::optional<std::uint64_t> trials; // the task's count when absent
   std::optional<std::uint64_t> seed;
   std::string out_dir;                 // empty: runs/<task>-<controller>-<timestamp>
+  bool replace = false;                // delete an earlier run's outputs in out_dir (else refused)
   TelemetryMode telemetry = TelemetryMode::kFirstLast;
   std::vector<std::uint64_t> telemetry_trials;  // non-empty: exactly these trials (0-based)
   bool realtime = false;               // wall-clock 500 Hz with SCHED_FIFO, instead of lockstep

@@ -8,6 +8,7 @@
 #include "purkinje/types/error.hpp"
 #include "run/checkpoint.hpp"
 #include "run/interrupt.hpp"
+#include "run/run_folder.hpp"
 #include "run/run_task.hpp"
 
 namespace purkinje::app {
@@ -45,7 +46,10 @@ TaskRun::TaskRun(RunInput input, RunHardware& hardware)
       short_names_(kJointShortNames.begin(), kJointShortNames.begin() + in_.trajectory.dof) {
   register_controllers();
   manager_.set_loader([this](const std::string& path) { return factory_.make(path); });
-  if (in_.resume) restore_state();
+  if (in_.resume) {
+    hold_folder();  // before restore_state writes its check file into the checkpoint folder
+    restore_state();
+  }
 }
 
 TaskRun::~TaskRun() = default;
@@ -118,13 +122,18 @@ void TaskRun::restore_state() {
   }
 }
 
+// The --out folder, locked before anything in it is touched, for as long as the run lives.
+void TaskRun::hold_folder() {
+  const RunOptions& o = in_.options;
+  out_dir_ = o.out_dir.empty() ? "runs/" + in_.task.name + "-" + in_.controller_name + "-" + timestamp() : o.out_dir;
+  const FolderUse use = in_.resume ? FolderUse::kResume : o.replace ? FolderUse::kReplace : FolderUse::kFresh;
+  folder_ = std::make_unique<RunFolder>(out_dir_, use);
+}
+
 void TaskRun::open_outputs() {
   const RunOptions& o = in_.options;
   const TaskConfig& task = in_.task;
-  out_dir_ = o.out_dir.empty() ? "runs/" + task.name + "-" + in_.controller_name + "-" + timestamp() : o.out_dir;
-  std::error_code ec;
-  fs::create_directories(out_dir_, ec);
-  if (ec) throw ResourceError(out_dir_ + ": cannot create the output folder: " + ec.message());
+  if (!folder_) hold_folder();
   task_fnv_ = in_.resume ? in_.resume->record.task_fnv : 0;
   if (!in_.resume) {
     const RunRecord record = run_record_of(o, in_.controller_name, task.trials, task.seed);

@@ -37,20 +37,23 @@ namespace purkinje::app {
 
 class InterruptGuard;
 class Progress;
+class RunFolder;
 
 class TaskRun {
  public:
   // Loads, configures and registers the task's controllers (its controller, fallback and
   // scheduled switches) on a loop over `hardware`, which must outlive the run; on
-  // --resume restores the checkpoint's learned state. Throws ConfigError, SwitchError,
-  // CheckpointError ("--resume: ...").
+  // --resume takes the folder (run_folder.hpp) and restores the checkpoint's learned state.
+  // Throws ConfigError, SwitchError, CheckpointError ("--resume: ..."), RunFolderError.
   TaskRun(RunInput input, RunHardware& hardware);
   ~TaskRun();
   TaskRun(const TaskRun&) = delete;
   TaskRun& operator=(const TaskRun&) = delete;
 
-  // The output folder (created), the run record (a fresh run), trials.csv (resumed: cut back
-  // to the checkpoint) and the telemetry logger. Throws ResourceError, CheckpointError.
+  // The output folder (created and held: run_folder.hpp; one with an earlier run's outputs
+  // refused unless RunOptions::replace), the run record (a fresh run), trials.csv (resumed:
+  // cut back to the checkpoint) and the telemetry logger. Throws RunFolderError,
+  // ResourceError, CheckpointError.
   void open_outputs();
   // Ctrl-C, the control socket and, over DDS, the wait for state and the move to the start
   // pose; then the trials, each scored into trials.csv and checkpointed every N. A loop that
@@ -72,6 +75,7 @@ class TaskRun {
   void register_controllers();
   void register_controller(const std::string& spec, const std::string& where);
   void set_fallback();
+  void hold_folder();
   void restore_state();
   void init_totals();
   void open_telemetry();
@@ -107,6 +111,7 @@ class TaskRun {
   RunEventLog events_;
   std::vector<std::string> short_names_;
   std::string out_dir_;
+  std::unique_ptr<RunFolder> folder_;  // held until the run's last file is written
   std::uint64_t task_fnv_ = 0;  // of the task as the run started
   std::unique_ptr<TrialsCsv> trials_csv_;
   std::unique_ptr<TelemetryRing> ring_;

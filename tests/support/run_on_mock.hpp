@@ -60,17 +60,35 @@ class EveryTwoTrials final : public RunHooks {
   std::uint64_t stop_after_;
 };
 
+// A run on its own mock, taken as far as its outputs (open_outputs): its folder held.
+class OpenedRun {
+ public:
+  explicit OpenedRun(const RunOptions& options, std::vector<CommandMode> modes = {CommandMode::kPosition,
+                                                                                  CommandMode::kTorque})
+      : input_(read_run_input(options)),
+        mock_(mock_at_start(input_, std::move(modes))),
+        hardware_(given_hardware(mock_)),
+        run_(std::move(input_), hardware_) {
+    run_.open_outputs();
+  }
+  // The trials and the wrap-up; the run's exit code.
+  int finish() {
+    run_.run_trials();
+    run_.finish();
+    return run_.exit_code();
+  }
+
+ private:
+  RunInput input_;  // moved into run_
+  hal::MockHardware mock_;
+  RunHardware hardware_;
+  TaskRun run_;
+};
+
 // Every step of a run on the mock; returns the run's exit code (throws what a step throws).
 inline int run_steps(const RunOptions& options, std::vector<CommandMode> modes = {CommandMode::kPosition,
                                                                                    CommandMode::kTorque}) {
-  RunInput input = read_run_input(options);
-  hal::MockHardware mock = mock_at_start(input, std::move(modes));
-  RunHardware hardware = given_hardware(mock);
-  TaskRun run(std::move(input), hardware);
-  run.open_outputs();
-  run.run_trials();
-  run.finish();
-  return run.exit_code();
+  return OpenedRun(options, std::move(modes)).finish();
 }
 
 }  // namespace purkinje::app::testing

@@ -21,6 +21,7 @@ TEST(ExitCode, TheInputsErrorsAreUsageErrors) {
   EXPECT_EQ(exit_code_for(RecordingError("log.csv:2: column 3: expected a number")), kExitUsage);
   EXPECT_EQ(exit_code_for(NoSimulatorError("this build has no simulator")), kExitUsage);
   EXPECT_EQ(exit_code_for(SwitchError("switch x: no such controller")), kExitUsage);
+  EXPECT_EQ(exit_code_for(RunFolderError("runs/x: in use by another run (pid 12)")), kExitUsage);
 }
 
 TEST(ExitCode, FailuresOnTheWayAreRuntimeFailures) {

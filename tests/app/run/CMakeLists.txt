@@ -120,3 +120,10 @@ foreach(plugin cerebellar position hold)
 endforeach()
 gtest_discover_tests(test_app_swap_learning TEST_PREFIX "app." DISCOVERY_TIMEOUT 30
   PROPERTIES LABELS slow TIMEOUT 600)
+
+# The --out folder: its lock, an earlier run's outputs, who may write it, a dead run's socket.
+add_executable(test_app_run_folder test_run_folder.cpp)
+target_link_libraries(test_app_run_folder PRIVATE purkinje::app purkinje::hal_mock GTest::gtest_main)
+target_compile_definitions(test_app_run_folder PRIVATE PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_app_run_folder purkinje_controller_hold)
+gtest_discover_tests(test_app_run_folder TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)

@@ -76,6 +76,13 @@ class NoSimulatorError : public Error {
   using Error::Error;
 };
 
+// Thrown when a run's --out folder is held by a live run, holds an earlier run's outputs, or
+// can be written by other users.
+class RunFolderError : public Error {
+ public:
+  using Error::Error;
+};
+
 // Thrown when a switch, fallback or load names a controller the registry lacks or holds already,
 // or one that refuses to take over.
 class SwitchError : public Error {
