@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "purkinje/services/control_channel.hpp"
+#include "run/run_folder.hpp"
 #include "tools/commands.hpp"
 
 namespace purkinje::app {
@@ -45,7 +46,8 @@ int control_run(const std::string& run_dir, const std::vector<std::string>& word
   }
   std::string reply;
   try {
-    reply = control_request(socket, line);
+    // Only the run holding the folder may answer: its pid is in run.lock (run_folder.hpp).
+    reply = control_request(socket, line, run_folder_pid(run_dir));
   } catch (const std::runtime_error& e) {
     std::fprintf(stderr, "purkinje: ctl: %s\n", e.what());
     return 1;

@@ -89,6 +89,21 @@ bool wait_estop_latched(const ControlLoop& loop, double timeout_s) {
   return true;
 }
 
+// Why the server on `fd` is not the one a client may trust ("" when it is): another uid than
+// ours or root's, or another process than `server_pid` (when > 0).
+std::string other_server(int fd, long server_pid) {
+  ucred peer{};
+  socklen_t size = sizeof(peer);
+  if (::getsockopt(fd, SOL_SOCKET, SO_PEERCRED, &peer, &size) != 0) return "cannot read the server's credentials: " + errno_text();
+  if (peer.uid != ::geteuid() && peer.uid != 0)
+    return "served by uid " + std::to_string(peer.uid) + ", expected " + std::to_string(::geteuid()) +
+           " (yours) or root: not trusting it";
+  if (server_pid > 0 && peer.pid != server_pid)
+    return "served by pid " + std::to_string(peer.pid) + ", expected pid " + std::to_string(server_pid) +
+           " (the run's): not trusting it";
+  return "";
+}
+
 std::string error_reply(const std::string& what) { return "{\"ok\":false,\"error\":" + json_string(what) + "}"; }
 
 std::string status_reply(const ControllerManager::Snapshot& s) {
@@ -230,7 +245,7 @@ std::string ControlChannel::handle(const std::string& line) {
   return error_reply("unknown request '" + text + "': expected status, stop, estop, switch NAME or load PATH");
 }
 
-std::string control_request(const std::string& socket_path, const std::string& line) {
+std::string control_request(const std::string& socket_path, const std::string& line, long server_pid) {
   const sockaddr_un address = socket_address(socket_path);
   const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (fd < 0) throw ResourceError(socket_path + ": cannot make a socket: " + errno_text());
@@ -239,6 +254,8 @@ std::string control_request(const std::string& socket_path, const std::string& l
   std::string failure;
   if (::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof(address)) != 0)
     failure = "cannot connect (is the run still going?): " + errno_text();
+  else if (const std::string other = other_server(fd, server_pid); !other.empty())
+    failure = other;
   else if (!send_all(fd, line + "\n"))
     failure = "cannot send the request: " + errno_text();
   else if (!read_line(fd, reply))

@@ -52,8 +52,10 @@ class ControlChannel {
   std::thread thread_;
 };
 
-// Client: sends `line` to the channel at `socket_path`, returns its JSON reply line.
-// Throws ResourceError naming the socket when it cannot connect or gets no reply.
-std::string control_request(const std::string& socket_path, const std::string& line);
+// Client: sends `line` to the channel at `socket_path`, returns its JSON reply line. The server
+// must run as this process's uid or root and, when `server_pid` > 0, be that process
+// (SO_PEERCRED, checked before the request is sent). Throws ResourceError naming the socket
+// when it cannot connect, the server is another, or no reply comes.
+std::string control_request(const std::string& socket_path, const std::string& line, long server_pid = 0);
 
 }  // namespace purkinje
