@@ -137,7 +137,8 @@ TEST(RunFolder, WithReplaceAnEarlierRunsOutputsAreDeletedFirst) {
   again.replace = true;
   ASSERT_EQ(run_steps(again), kExitOk);
   EXPECT_FALSE(fs::exists(out / "controller_state.bin"));  // hold saves none
-  EXPECT_FALSE(fs::exists(out / "checkpoint"));            // 1 trial: no checkpoint of this run
+  // The checkpoint is this run's (its last trial is checkpointed), not the earlier one's.
+  EXPECT_TRUE(contains(text_of(out / "checkpoint" / "progress.txt"), "trials_done 1\n"));
   EXPECT_EQ(lines_in(out / "trials.csv"), 2u);
   EXPECT_EQ(text_of(out / "notes.txt"), "the user's");
 }
