@@ -61,6 +61,7 @@ add_library(purkinje_app_run STATIC
   run/run_safety.cpp
   run/live_topics.cpp
   run/dds_run_record.cpp
+  run/run_folder.cpp
   run/checkpoint.cpp
   run/checkpoint_resume.cpp
   run/trials_csv.cpp

@@ -47,7 +47,7 @@ std::string batch_script(const std::string& program, const fs::path& stages_tsv)
          "if [ -n \"$dep\" ] && [ \"$(cut -d' ' -f1 \"$dep/exit_code\" 2>/dev/null)\" != 0 ]; then\n"
          "  echo \"purkinje: not run: $dep did not finish\" > \"$dir/run.log\"\n  code=not-run\n"
          "else\n"
-         "  " + sh_quoted(program) + " run \"$dir/task.yaml\" --out \"$dir\" --telemetry \"$telemetry\" > \"$dir/run.log\" 2>&1\n"
+         "  " + sh_quoted(program) + " run \"$dir/task.yaml\" --out \"$dir\" --replace --telemetry \"$telemetry\" > \"$dir/run.log\" 2>&1\n"
          "  code=$?\nfi\n"
          "echo \"$code $(( $(date +%s) - start ))\" > \"$dir/exit_code.part\" && mv \"$dir/exit_code.part\" \"$dir/exit_code\"\n"
          "[ \"$code\" = 0 ]\n";

@@ -27,3 +27,8 @@ target_compile_definitions(test_app_identify_dynamics PRIVATE
   PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PURKINJE_PROGRAM="$<TARGET_FILE:purkinje>")
 add_dependencies(test_app_identify_dynamics purkinje)
 gtest_discover_tests(test_app_identify_dynamics TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)
+
+# `ctl` against forked servers that spoof a run's socket: refused unless the run's own.
+add_executable(test_app_ctl test_ctl.cpp)
+target_link_libraries(test_app_ctl PRIVATE purkinje::app GTest::gtest_main)
+gtest_discover_tests(test_app_ctl TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)
