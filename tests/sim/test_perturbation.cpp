@@ -44,12 +44,12 @@ TEST(Perturbation, PushOpeningOnABoundaryActsFromThatBoundaryOn) {
   arm.begin_trial();
   arm.set_push(Push{{-4.0, 0.0, 0.0}, 0.1, 100.0});  // 0.1 s: the end of the 50th period
   JointState s;
-  for (int i = 0; i < 50; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  for (int i = 0; i < 50; ++i) ASSERT_TRUE(arm.write(test::zero_torque()));
   arm.read(s);
   ASSERT_NEAR(s.stamp_s, 0.1, 1e-12);
   EXPECT_EQ(s.velocity_rad_s[0], 0.0);
   EXPECT_EQ(s.position_rad[0], 0.0);
-  ASSERT_TRUE(arm.write(zero_torque()));
+  ASSERT_TRUE(arm.write(test::zero_torque()));
   arm.read(s);
   // A push of 4 N at 0.5 m on 0.25 kg m^2 for 2 ms: u = 8 rad/s^2 * 2 ms, less damping.
   EXPECT_GT(s.velocity_rad_s[0], 0.5 * 8.0 * 0.002);
