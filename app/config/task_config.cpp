@@ -51,6 +51,8 @@ ScheduledPerturbation read_perturbation(const YAML::Node& node, const std::strin
     x.force_n = vec3(m, "force_n", -kMaxForceN, kMaxForceN);
     x.start_s = m.number("start_s", x.start_s, 0.0, 1e3);
     x.duration_s = m.number("duration_s", x.duration_s, 0.0, 1e3);
+    // Up to 100 Hz: a quarter of the 2 ms loop's Nyquist rate, far past the arm's modes of interest.
+    x.frequency_hz = m.number("frequency_hz", x.frequency_hz, 0.0, 100.0);
     p.what = x;
   } else if (type == "guide") {
     sim::Guide x;

@@ -26,9 +26,12 @@ class InProcessArm {
 };
 
 // The columns of the per-trial interaction forces (N; the mean and the time, s, over the
-// samples where the force acts).
+// samples where the force acts); the block's contact split at its onset + 0.5 s
+// (sim::ContactStats: onset -1 when none) and the guide's work (J, sim::GuideWork).
 inline constexpr const char* kInteractionForcesCsvHeader =
-    "trial,block_peak_n,block_mean_n,block_s,push_peak_n,push_mean_n,push_s,guide_peak_n,guide_mean_n,guide_s";
+    "trial,block_peak_n,block_mean_n,block_s,push_peak_n,push_mean_n,push_s,guide_peak_n,guide_mean_n,guide_s,"
+    "block_onset_s,block_transient_peak_n,block_quasi_static_n,block_quasi_static_peak_n,"
+    "guide_person_work_j,guide_arm_work_j";
 
 bool have_simulator() noexcept;
 

@@ -70,7 +70,9 @@ class SimbodyInProcessArm final : public InProcessArm {
     for (const sim::ForceStats* s : {&f.block, &f.push, &f.guide})
       std::fprintf(forces_csv_, ",%.6g,%.6g,%.6g", s->peak_n, s->mean_acting_n(),
                    static_cast<double>(s->acting_samples) * period_s);
-    std::fputc('\n', forces_csv_);
+    const sim::ContactStats& c = f.block_contact;
+    std::fprintf(forces_csv_, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", c.onset_s, c.transient_peak_n, c.quasi_static_n,
+                 c.quasi_static_peak_n, f.guide_work.person_j, f.guide_work.arm_j);
     std::fflush(forces_csv_);
   }
 

@@ -52,6 +52,14 @@ bool push_acts(const ActuatorInputs& in, const SimTK::State& s) {
   return in_window(in.push->start_s, in.push->duration_s, s.getTime() - in.trial_start_s);
 }
 
+Vec3 push_force_n(const ActuatorInputs& in, const SimTK::State& s) {
+  if (!push_acts(in, s)) return Vec3(0.0);
+  const Vec3 force_n = to_vec3(in.push->force_n);
+  if (in.push->frequency_hz <= 0.0) return force_n;
+  const double t_s = s.getTime() - in.trial_start_s - in.push->start_s;
+  return std::sin(2.0 * SimTK::Pi * in.push->frequency_hz * t_s) * force_n;
+}
+
 Vec3 block_force_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s) {
   if (!in.block) return Vec3(0.0);
   const auto& ee = bodies.links.back();
@@ -76,6 +84,14 @@ Vec3 guide_pull_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK
   const auto& ee = bodies.links.back();
   return g.stiffness_n_per_m * (hand_m - ee.findStationLocationInGround(s, bodies.tool_point)) +
          g.damping_ns_per_m * (hand_m_s - ee.findStationVelocityInGround(s, bodies.tool_point));
+}
+
+GuidePower guide_power_w(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s) {
+  const Vec3 pull_n = guide_pull_n(in, bodies, s);
+  if (pull_n == Vec3(0.0)) return {};
+  const Vec3 hand_m_s = (to_vec3(in.guide->to_m) - to_vec3(in.guide->from_m)) / in.guide->duration_s;
+  const Vec3 tool_m_s = bodies.links.back().findStationVelocityInGround(s, bodies.tool_point);
+  return {SimTK::dot(pull_n, hand_m_s), SimTK::dot(pull_n, tool_m_s)};
 }
 
 void ArmBodies::index_coordinates(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s) {
@@ -158,7 +174,7 @@ void SeaForce::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec
       const double stretch = band_stretch_m(*in.band, ee.findStationLocationInGround(s, b.tool_point), direction);
       force_n -= in.band->stiffness_n_per_m * stretch * direction;
     }
-    if (push_acts(in, s)) force_n += to_vec3(in.push->force_n);
+    force_n += push_force_n(in, s);
     force_n += block_force_n(in, b, s);
     ee.applyForceToBodyPoint(s, b.tool_point, force_n, body_forces);
   }

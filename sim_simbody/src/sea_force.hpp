@@ -62,6 +62,9 @@ double spring_torque_nm(const ActuatorInputs& in, const ArmBodies& bodies, const
 // Whether the push acts at the state's time: inside its window of the trial.
 bool push_acts(const ActuatorInputs& in, const SimTK::State& s);
 
+// The push's force at the state's time: zero outside its window, its step or its sinusoid inside.
+SimTK::Vec3 push_force_n(const ActuatorInputs& in, const SimTK::State& s);
+
 // The block's force on the end effector (zero when clear of it); needs Stage::Velocity.
 SimTK::Vec3 block_force_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s);
 
@@ -73,6 +76,14 @@ SimTK::Vec3 guide_pull_n(const ActuatorInputs& in, const ArmBodies& bodies, cons
 // of the Rosenbrock-W step. Keep in step with calcForce.
 std::array<StiffJoint, kMaxJoints> stiff_joints(const ActuatorInputs& in, const ArmBodies& bodies,
                                                 const SimTK::State& s);
+
+// The power of the guide's pull: the person's (pull . hand velocity) and what reaches the arm
+// (pull . end-effector velocity); the grip's spring stores and its damper burns the difference.
+struct GuidePower {
+  double person_w = 0.0;
+  double arm_w = 0.0;
+};
+GuidePower guide_power_w(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s);
 
 // The rotors' kinetic energy, which Simbody's system energy does not hold (they are z states).
 double rotor_kinetic_energy_j(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s);

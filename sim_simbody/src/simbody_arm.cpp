@@ -283,7 +283,15 @@ struct SimbodyArm::Impl {
     guide_force_n = detail::guide_pull_n(inputs, plant->bodies, s).norm();
     forces.block.add(contact_force_n);
     forces.guide.add(guide_force_n);
-    if (detail::push_acts(inputs, s)) forces.push.add(detail::to_vec3(inputs.push->force_n).norm());
+    if (detail::push_acts(inputs, s)) forces.push.add(detail::push_force_n(inputs, s).norm());
+    if (inputs.block) forces.block_contact.add(s.getTime() - inputs.trial_start_s, contact_force_n);
+    if (inputs.guide) add_guide_work(s);
+  }
+
+  void add_guide_work(const SimTK::State& s) noexcept {
+    const detail::GuidePower p = detail::guide_power_w(inputs, plant->bodies, s);
+    forces.guide_work.person_j += p.person_w * config.control_period_s;
+    forces.guide_work.arm_j += p.arm_w * config.control_period_s;
   }
 
   Status read(JointState& out) const noexcept {
@@ -346,6 +354,8 @@ void SimbodyArm::set_elastic_band(std::optional<ElasticBand> band) {
 
 void SimbodyArm::set_push(std::optional<Push> push) {
   if (push && !(push->duration_s >= 0.0)) throw SimulationError("Push: duration_s must be >= 0 s");
+  if (push && !(push->frequency_hz >= 0.0 && std::isfinite(push->frequency_hz)))
+    throw SimulationError("Push: frequency_hz must be >= 0 Hz (0: a step)");
   impl_->inputs.push = push;
 }
 

@@ -1,4 +1,4 @@
-// Perturbations: payload (conical pendulum), elastic band, push, block.
+// Perturbations: payload (conical pendulum), elastic band, push (step and sinusoid), block, guide.
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -157,6 +157,77 @@ TEST(Perturbation, BlockForceStatisticsFollowTheContact) {
   EXPECT_GE(b.peak_n, arm.contact_force_n());
   EXPECT_GT(arm.contact_force_n(), 0.0);
   EXPECT_EQ(arm.interaction_forces().push.acting_samples, 0u);
+}
+
+// A shaker at the tip of the damped pendulum (J = m L^2 = 0.25 kg m^2, gravity's stiffness
+// m g L, damping c = 2 N m s/rad): past the transient, the small-angle steady state has the
+// amplitude F L / |m g L - J w^2 + j c w| (linear forced oscillator).
+TEST(Perturbation, SinusoidalPushDrivesThePendulumAtTheForcedOscillatorsAmplitude) {
+  SimbodyArm arm(pendulum("shaker.urdf"));
+  arm.begin_trial();
+  constexpr double kForceN = 0.2, kHz = 1.0, kL = 0.5, kJ = 0.25, kC = 2.0;
+  arm.set_push(Push{{kForceN, 0.0, 0.0}, 0.0, 100.0, kHz});
+  const double w = 2.0 * M_PI * kHz;
+  const double want_rad = kForceN * kL / std::hypot(kGravity_m_s2 * kL - kJ * w * w, kC * w);
+  // The transient decays as exp(-c t / 2J) = exp(-4 t): 5 s leave e^-20. Then 3 whole periods.
+  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  double re = 0.0, im = 0.0;
+  JointState s;
+  constexpr int kSamples = 1500;
+  for (int i = 0; i < kSamples; ++i) {
+    ASSERT_TRUE(arm.write(zero_torque()));
+    arm.read(s);
+    re += s.position_rad[0] * std::cos(w * s.stamp_s) * 2.0 / kSamples;
+    im += s.position_rad[0] * std::sin(w * s.stamp_s) * 2.0 / kSamples;
+  }
+  EXPECT_NEAR(std::hypot(re, im), want_rad, 0.01 * want_rad);
+  // The push's statistics see the sinusoid: its peak F, and a mean |F| of 2F/pi over whole periods.
+  const ForceStats& p = arm.interaction_forces().push;
+  EXPECT_NEAR(p.peak_n, kForceN, 1e-3 * kForceN);
+  EXPECT_NEAR(p.mean_acting_n(), 2.0 * kForceN / M_PI, 0.01 * kForceN);
+}
+
+// The contact of a pendulum that falls onto a wall and stays there: its first 0.5 s hold the
+// impact, after them it rests on the wall with the force that balances gravity, m g tan q.
+TEST(Perturbation, BlockContactSplitsTheImpactFromTheForceItHoldsAfterHalfASecond) {
+  SimbodyArm arm(pendulum("block_contact.urdf"));
+  JointVector q{};
+  q[0] = 0.5;
+  arm.reset(q);
+  arm.begin_trial();
+  EXPECT_LT(arm.interaction_forces().block_contact.onset_s, 0.0);
+  arm.set_block(Block{{-0.1, 0.0, 0.0}, {-1.0, 0.0, 0.0}, 1e5, 200.0});
+  double first_contact_s = -1.0;
+  for (int i = 0; i < 2500; ++i) {
+    ASSERT_TRUE(arm.write(zero_torque()));
+    if (first_contact_s < 0.0 && arm.contact_force_n() > 0.0) first_contact_s = arm.trial_time_s();
+  }
+  const ContactStats& c = arm.interaction_forces().block_contact;
+  EXPECT_NEAR(c.onset_s, first_contact_s, 1e-9);
+  EXPECT_EQ(c.transient_peak_n, arm.interaction_forces().block.peak_n);  // the impact comes first
+  JointState s;
+  arm.read(s);
+  const double resting_n = kGravity_m_s2 * std::tan(s.position_rad[0]);
+  EXPECT_NEAR(c.quasi_static_n, resting_n, 0.02 * resting_n);
+  EXPECT_GE(c.quasi_static_peak_n, c.quasi_static_n);
+  EXPECT_GT(c.transient_peak_n, c.quasi_static_peak_n);
+}
+
+// A hand that pulls the still pendulum along y, the hinge's axis: the pull has no moment about
+// the hinge, the bob stays put and takes no work; the person's work is the grip's spring energy
+// k d^2 / 2 plus its damper's loss b v d at the hand's speed v = d / T.
+TEST(Perturbation, GuideWorkIsTheGripsEnergyWhenTheArmCannotFollow) {
+  SimbodyArm arm(pendulum("guide_work.urdf"));
+  arm.begin_trial();
+  const std::array<double, 3> tool = arm.end_effector_position_m();
+  constexpr double kD = 0.1, kT = 1.0, kK = 200.0, kB = 10.0;
+  arm.set_guide(Guide{tool, {tool[0], tool[1] + kD, tool[2]}, 0.0, kT, kK, kB});
+  for (int i = 0; i < 500; ++i) ASSERT_TRUE(arm.write(zero_torque()));
+  const GuideWork& w = arm.interaction_forces().guide_work;
+  const double want_j = 0.5 * kK * kD * kD + kB * (kD / kT) * kD;
+  // The rectangle rule at 2 ms over a pull that grows linearly: off by k d^2 / (2 * 500).
+  EXPECT_NEAR(w.person_j, want_j, kK * kD * kD / 500.0);
+  EXPECT_NEAR(w.arm_j, 0.0, 1e-9);
 }
 
 TEST(Perturbation, PayloadKeepsTheArmStateAndLoadsTheArm) {

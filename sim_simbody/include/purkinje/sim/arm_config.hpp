@@ -91,6 +91,9 @@ struct Push {             // force profile on the end effector
   std::array<double, 3> force_n{10.0, 0.0, 0.0};
   double start_s = 0.5;   // within the trial
   double duration_s = 0.2;
+  // 0: force_n held over the window (a step); > 0: force_n sin(2 pi f (t - start_s)), a
+  // shaker's sinusoid, as dynamic stiffness is measured.
+  double frequency_hz = 0.0;
 };
 // A person guiding the arm by hand: a spring-damper from the end effector to a hand point
 // that moves along a straight path from `from_m` to `to_m` over the window (then rests there).

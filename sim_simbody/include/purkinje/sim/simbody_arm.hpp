@@ -39,9 +39,47 @@ struct ForceStats {
   }
 };
 
+// ISO/TS 15066 counts a contact's first 0.5 s as transient (an impact the body may recoil
+// from) and what it holds after as quasi-static (clamping), with limits half the transient ones.
+inline constexpr double kTransientContactS = 0.5;
+
+// One contact over a trial, split at kTransientContactS after its onset (the first sample in
+// contact), sampled at each control period's end as ForceStats is.
+struct ContactStats {
+  double onset_s = -1.0;             // trial time of the first sample in contact; -1: none
+  double transient_peak_n = 0.0;     // max |F| over [onset, onset + kTransientContactS)
+  double quasi_static_n = 0.0;       // |F| at the first sample at or after onset + kTransientContactS
+  double quasi_static_peak_n = 0.0;  // max |F| from then to the trial's end
+  void add(double trial_time_s, double f_n) noexcept {
+    if (onset_s < 0.0) {
+      if (f_n <= 0.0) return;
+      onset_s = trial_time_s;
+    }
+    if (trial_time_s < onset_s + kTransientContactS) {
+      transient_peak_n = f_n > transient_peak_n ? f_n : transient_peak_n;
+      return;
+    }
+    if (!quasi_static_started_) quasi_static_n = f_n;
+    quasi_static_started_ = true;
+    quasi_static_peak_n = f_n > quasi_static_peak_n ? f_n : quasi_static_peak_n;
+  }
+
+ private:
+  bool quasi_static_started_ = false;
+};
+
+// The work of the guide's pull over a trial (J), by the rectangle rule at the control period:
+// the person's (on the hand's path) and what reached the arm (on the end effector's).
+struct GuideWork {
+  double person_j = 0.0;
+  double arm_j = 0.0;
+};
+
 // What the environment pushed on the end effector since begin_trial().
 struct InteractionForces {
   ForceStats block, push, guide;
+  ContactStats block_contact;
+  GuideWork guide_work;
 };
 
 class SimbodyArm final : public HardwareInterface {
