@@ -76,7 +76,8 @@ add_library(purkinje_app_experiment STATIC
   experiment/plan.cpp
   experiment/runner.cpp
   experiment/report.cpp
-  experiment/figures.cpp)
+  experiment/figures.cpp
+  experiment/stiffness.cpp)
 target_link_libraries(purkinje_app_experiment PUBLIC purkinje_app_run)
 
 # tools/: plugins, bench, soak, ctl, sim-robot, validate-dynamics.

@@ -12,3 +12,9 @@ foreach(plugin cerebellar position hold)
   endif()
 endforeach()
 gtest_discover_tests(test_app_experiment TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 600)
+
+# The stiffness estimator against analytic plants (a link under a PD, with a series spring, a
+# 2-link arm, a driven mass-spring-damper); well under a second.
+add_executable(test_app_stiffness test_stiffness.cpp)
+target_link_libraries(test_app_stiffness PRIVATE purkinje::app GTest::gtest_main)
+gtest_discover_tests(test_app_stiffness TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)
