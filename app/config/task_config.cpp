@@ -71,6 +71,7 @@ ScheduledPerturbation read_perturbation(const YAML::Node& node, const std::strin
     if (n2 < 1e-12) m.fail(m.node("normal"), "normal", "a non-zero direction [x, y, z]");
     x.stiffness_n_per_m = m.number("stiffness_n_per_m", x.stiffness_n_per_m, 0.0, 1e7);
     x.damping_ns_per_m = m.number("damping_ns_per_m", x.damping_ns_per_m, 0.0, 1e5);
+    x.start_s = m.number("start_s", x.start_s, 0.0, 1e3);
     p.what = x;
   }
   m.reject_unknown_keys();

@@ -61,7 +61,7 @@ Vec3 push_force_n(const ActuatorInputs& in, const SimTK::State& s) {
 }
 
 Vec3 block_force_n(const ActuatorInputs& in, const ArmBodies& bodies, const SimTK::State& s) {
-  if (!in.block) return Vec3(0.0);
+  if (!in.block || s.getTime() - in.trial_start_s < in.block->start_s) return Vec3(0.0);
   const auto& ee = bodies.links.back();
   Vec3 n;
   const double depth = block_depth_m(*in.block, ee.findStationLocationInGround(s, bodies.tool_point), n);

@@ -363,8 +363,8 @@ void SimbodyArm::set_block(std::optional<Block> block) {
   if (block) {
     const auto& n = block->normal;
     if (std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) == 0.0 || block->stiffness_n_per_m < 0.0 ||
-        block->damping_ns_per_m < 0.0) {
-      throw SimulationError("Block: normal must be non-zero, stiffness and damping >= 0");
+        block->damping_ns_per_m < 0.0 || !(block->start_s >= 0.0)) {
+      throw SimulationError("Block: normal must be non-zero, stiffness, damping and start_s >= 0");
     }
   }
   impl_->inputs.block = block;

@@ -213,6 +213,27 @@ TEST(Perturbation, BlockContactSplitsTheImpactFromTheForceItHoldsAfterHalfASecon
   EXPECT_GT(c.transient_peak_n, c.quasi_static_peak_n);
 }
 
+// A wall that appears at start_s (an unexpected obstacle): the pendulum swings through its plane
+// untouched before, and the contact starts at the first sample from start_s on, already in it.
+TEST(Perturbation, BlockActsOnlyFromItsStart) {
+  SimbodyArm arm(pendulum("block_contact.urdf"));
+  JointVector q{};
+  q[0] = 0.5;
+  arm.reset(q);
+  arm.begin_trial();
+  constexpr double kStartS = 0.6;
+  arm.set_block(Block{{-0.1, 0.0, 0.0}, {-1.0, 0.0, 0.0}, 1e5, 200.0, kStartS});
+  for (int i = 0; i < 500; ++i) {
+    ASSERT_TRUE(arm.write(zero_torque()));
+    if (arm.trial_time_s() < kStartS - 1e-9) {
+      ASSERT_EQ(arm.contact_force_n(), 0.0) << arm.trial_time_s();
+    }
+  }
+  const ContactStats& c = arm.interaction_forces().block_contact;
+  EXPECT_NEAR(c.onset_s, kStartS, 2e-3 + 1e-9);  // the first sample at or after the start
+  EXPECT_GT(c.transient_peak_n, 0.0);
+}
+
 // A hand that pulls the still pendulum along y, the hinge's axis: the pull has no moment about
 // the hinge, the bob stays put and takes no work; the person's work is the grip's spring energy
 // k d^2 / 2 plus its damper's loss b v d at the hand's speed v = d / T.

@@ -110,6 +110,7 @@ struct Block {            // stiff compliant wall the end effector meets
   std::array<double, 3> normal{1.0, 0.0, 0.0};    // pointing to the free side
   double stiffness_n_per_m = 5000.0;
   double damping_ns_per_m = 50.0;
+  double start_s = 0.0;  // within the trial: the wall is there from then on (an obstacle that appears)
 };
 
 }  // namespace purkinje::sim
