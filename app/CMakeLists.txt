@@ -74,10 +74,16 @@ target_compile_definitions(purkinje_app_run PRIVATE
 add_library(purkinje_app_experiment STATIC
   experiment/experiment_command.cpp
   experiment/plan.cpp
+  experiment/stage_builder.cpp
+  experiment/task_path.cpp
+  experiment/gain_rule.cpp
   experiment/runner.cpp
   experiment/report.cpp
   experiment/figures.cpp
-  experiment/stiffness.cpp)
+  experiment/stiffness.cpp
+  experiment/compliance_plan.cpp
+  experiment/compliance_measure.cpp
+  experiment/compliance_report.cpp)
 target_link_libraries(purkinje_app_experiment PUBLIC purkinje_app_run)
 
 # tools/: plugins, bench, soak, ctl, sim-robot, validate-dynamics.

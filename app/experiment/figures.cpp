@@ -24,8 +24,9 @@ fs::path stage_file(const FigureContext& c, const std::string& stage, const std:
   return fs::path(c.out_dir) / stage / file;
 }
 
-// Runs the script; the PNG's relative name when it exists, else a warning and "".
-std::string render(const FigureContext& c, const std::string& name, const std::string& script) {
+}  // namespace
+
+std::string render_figure(const FigureContext& c, const std::string& name, const std::string& script) {
   const fs::path dir = results(c);
   fs::create_directories(dir / "data");
   const fs::path gp = dir / "data" / (name + ".gp");
@@ -40,6 +41,8 @@ std::string render(const FigureContext& c, const std::string& name, const std::s
   }
   return "results/" + name + ".png";
 }
+
+namespace {
 
 // 1-based column of `name` in the CSV header; 0 when absent.
 std::size_t column_of(const fs::path& csv, const std::string& name) {
@@ -87,7 +90,7 @@ std::string plot_learning(const FigureContext& c, const std::string& stem) {
       << (have_pos ? ", " + q(c, pos) + " skip 1 using 1:" + col + " with lines lc 'blue' notitle" : "") << "\n";
   }
   g << "unset multiplot\n";
-  return render(c, "learning_" + stem, g.str());
+  return render_figure(c, "learning_" + stem, g.str());
 }
 
 std::string plot_dcn_torques(const FigureContext& c, const Stage& s) {
@@ -121,7 +124,7 @@ std::string plot_dcn_torques(const FigureContext& c, const Stage& s) {
     g << "\n";
   }
   g << "unset multiplot\n";
-  return render(c, "dcn_torques_" + s.task, g.str());
+  return render_figure(c, "dcn_torques_" + s.task, g.str());
 }
 
 std::string plot_paths(const FigureContext& c, const Stage& cer, const Stage& pos, const ForwardKinematics& fk) {
@@ -167,7 +170,7 @@ std::string plot_paths(const FigureContext& c, const Stage& cer, const Stage& po
     << "set size ratio -1\nset xlabel 'x (m)'\nset ylabel 'y (m)'\n";
   for (const std::string& p : panels) g << p;
   g << "unset multiplot\n";
-  return render(c, "paths_" + cer.task, g.str());
+  return render_figure(c, "paths_" + cer.task, g.str());
 }
 
 std::string plot_unstructured(const FigureContext& c, const std::vector<Phase>& phases) {
@@ -198,7 +201,7 @@ std::string plot_unstructured(const FigureContext& c, const std::vector<Phase>& 
   if (fs::exists(pos))
     g << (first ? "" : ", ") << q(c, pos) << " skip 1 using 1:" << column_of(pos, "mae_rad") << " with linespoints pt 7 ps 0.4 lc 'blue' title 'ideal position (same instant)'";
   g << "\n";
-  return render(c, "unstructured", g.str());
+  return render_figure(c, "unstructured", g.str());
 }
 
 }  // namespace purkinje::app

@@ -19,6 +19,10 @@ struct FigureContext {
   std::vector<std::string>* warnings = nullptr;
 };
 
+// Writes <out>/results/data/<name>.gp (pngcairo, CSV data, a grid, then `script`) and runs it;
+// "results/<name>.png" when drawn, else "" and a warning.
+std::string render_figure(const FigureContext& c, const std::string& name, const std::string& script);
+
 // Per-joint MAE per trial, cerebellar vs factory and ideal position (stages <stem>-cerebellar, -factory, -position).
 std::string plot_learning(const FigureContext& c, const std::string& stem);
 // The 600-DCN raster and the cerebellar torques of the stage's three figure trials.

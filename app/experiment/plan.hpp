@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "config/task_config.hpp"
@@ -35,7 +36,8 @@ struct Stage {
   std::vector<std::uint64_t> figure_trials;  // initial, intermediate, final (Figs. 4-6); empty: none
   std::uint64_t density_from = 0;            // the path plots draw trials [density_from, trials)
   std::string task_yaml;   // the generated task file's text
-  std::string arm_yaml;    // non-empty: written to <stage>/arm.yaml, which the task names
+  // Written into the stage's folder before it runs, name and text (arm.yaml, a pose), which the task names.
+  std::vector<std::pair<std::string, std::string>> files;
   std::string sensitivity; // sensitivity point label (stiffness 0.5x, delay 20 ms ...); empty: none
 };
 
@@ -50,6 +52,17 @@ struct Plan {
   static std::vector<TrialWindow> windows(const std::string& task, std::uint64_t trials);
   const Stage* find(const std::string& name) const;
 };
+
+class TaskPath;
+
+// One step of Fig. 7's sequence on the circle: its perturbation a YAML flow mapping without
+// `trials` (empty: none).
+struct SequenceStep {
+  const char* name;
+  std::uint64_t trials;
+  std::string yaml;
+};
+std::vector<SequenceStep> unstructured_steps(const TaskPath& path);
 
 // Throws ConfigError naming the task file on bad input.
 Plan make_plan(const std::string& config_dir, const std::string& out_dir, bool quick);

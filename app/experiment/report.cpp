@@ -14,6 +14,19 @@
 
 namespace purkinje::app {
 
+std::string fmt(const MeanSd& m) {
+  if (m.n == 0) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4f ± %.4f", m.mean, m.sd);
+  return buf;
+}
+
+std::string fmt1(double x, const char* f) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -35,19 +48,6 @@ const PaperRow* paper_row(const std::string& task) {
   for (const PaperRow& r : kPaper)
     if (task == r.task) return &r;
   return nullptr;
-}
-
-std::string fmt(const MeanSd& m) {
-  if (m.n == 0) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4f ± %.4f", m.mean, m.sd);
-  return buf;
-}
-
-std::string fmt1(double x, const char* f = "%.1f") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, x);
-  return buf;
 }
 
 CsvColumns trials_of(const std::string& out_dir, const std::string& stage) {
@@ -135,17 +135,6 @@ void write_intro(std::ostream& md, const ReportInput& r) {
         "tick (the paper's position-control MAE); *delay-aligned* compares it with the desired position one efferent "
         "delay (50 ms) earlier (the paper's cerebellar MAE). Mean ± sd are over the trials of the window (sample sd, n-1). "
         "The paper's position-control figure is one value for the whole run; ours is per window.\n\n";
-}
-
-void write_stages(std::ostream& md, const ReportInput& r) {
-  md << "## Stages\n\n| stage | controller | trials | wall time (s) | status |\n|---|---|---|---|---|\n";
-  for (const Stage& s : r.plan.stages) {
-    const StageOutcome* o = outcome_of(r.outcomes, s.name);
-    const CsvColumns t = trials_of(r.out_dir, s.name);
-    md << "| " << s.name << " | " << s.controller << " | " << t.rows() << "/" << s.trials << " | "
-       << (o ? fmt1(o->wall_s, "%.0f") : "-") << " | "
-       << (o == nullptr ? "-" : o->ok ? "ok" : "FAILED: " + o->why + " (log: " + s.name + "/run.log)") << " |\n";
-  }
 }
 
 void write_tables(std::ostream& md, const ReportInput& r) {
@@ -281,15 +270,27 @@ void write_sensitivity(std::ostream& md, const ReportInput& r) {
   sens_row("delay 100 ms", "delay-100ms-cerebellar", "");
 }
 
-void write_warnings(std::ostream& md, const ReportInput& r, std::vector<std::string>& warnings) {
+}  // namespace
+
+void write_stages(std::ostream& md, const Plan& plan, const std::vector<StageOutcome>& outcomes,
+                  const std::string& out_dir) {
+  md << "## Stages\n\n| stage | controller | trials | wall time (s) | status |\n|---|---|---|---|---|\n";
+  for (const Stage& s : plan.stages) {
+    const StageOutcome* o = outcome_of(outcomes, s.name);
+    const CsvColumns t = trials_of(out_dir, s.name);
+    md << "| " << s.name << " | " << s.controller << " | " << t.rows() << "/" << s.trials << " | "
+       << (o ? fmt1(o->wall_s, "%.0f") : "-") << " | "
+       << (o == nullptr ? "-" : o->ok ? "ok" : "FAILED: " + o->why + " (log: " + s.name + "/run.log)") << " |\n";
+  }
+}
+
+void write_warnings(std::ostream& md, const std::vector<StageOutcome>& outcomes, std::vector<std::string>& warnings) {
   md << "\n## Warnings\n\n";
-  for (const StageOutcome& o : r.outcomes)
+  for (const StageOutcome& o : outcomes)
     if (!o.ok) warnings.push_back("stage " + o.name + ": " + o.why + " (log: " + o.name + "/run.log)");
   if (warnings.empty()) md << "None.\n";
   for (const std::string& w : warnings) md << "- " << w << "\n";
 }
-
-}  // namespace
 
 std::vector<std::string> write_report(const Plan& plan, const std::vector<StageOutcome>& outcomes,
                                       const std::string& out_dir, const ReportRun& run) {
@@ -306,14 +307,14 @@ std::vector<std::string> write_report(const Plan& plan, const std::vector<StageO
   }
   std::ostringstream md;
   write_intro(md, r);
-  write_stages(md, r);
+  write_stages(md, plan, outcomes, out_dir);
   write_tables(md, r);
   write_figures(md, r);
   write_unstructured(md, r);
   write_forces(md, r);
   write_unseen(md, r);
   write_sensitivity(md, r);
-  write_warnings(md, r, warnings);
+  write_warnings(md, outcomes, warnings);
   std::ofstream((fs::path(out_dir) / "RESULTS.md").string()) << md.str();
   return warnings;
 }

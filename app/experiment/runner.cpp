@@ -140,7 +140,7 @@ class StageRunner {
       }
       fs::create_directories(dirs_[i]);
       std::ofstream((fs::path(dirs_[i]) / "task.yaml").string()) << s.task_yaml;
-      if (!s.arm_yaml.empty()) std::ofstream((fs::path(dirs_[i]) / "arm.yaml").string()) << s.arm_yaml;
+      for (const auto& [name, text] : s.files) std::ofstream((fs::path(dirs_[i]) / name).string()) << text;
       out_[i].name = s.name;
       out_[i].log = (fs::path(dirs_[i]) / "run.log").string();
     }

@@ -29,6 +29,11 @@ struct StageFiles {
   std::vector<std::pair<Phase, std::string>> perturbations;  // phase, YAML mapping
 };
 
+// The task's arm file with its URDF path made absolute and each line that starts with a key of
+// `lines` (its indentation included) replaced by key and value; a key the file lacks is a
+// ConfigError naming the file and `purpose`.
+std::string edited_arm_yaml(const TaskConfig& t, const Params& lines, const std::string& purpose);
+
 // The generated task file: the task's own settings with absolute paths, so it runs from anywhere.
 std::string task_yaml(const TaskConfig& t, const std::string& stage_dir, const std::string& controller,
                       std::uint64_t trials, const StageFiles& files, const Params& params);

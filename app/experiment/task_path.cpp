@@ -32,10 +32,11 @@ std::array<double, 3> TaskPath::velocity_m_s(double t_s) const {
   return v;
 }
 
-double TaskPath::fastest_time_s() const {
-  double best_s = 0.0, best = -1.0;
+double TaskPath::fastest_time_s(double from_s, double to_s) const {
+  double best_s = from_s, best = -1.0;
   for (std::size_t k = 0; k < task_.samples_per_trial; ++k) {
     const double t_s = static_cast<double>(k) * task_.sample_period_s;
+    if (t_s < from_s || t_s >= to_s) continue;
     const auto v = velocity_m_s(t_s);
     const double speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     if (speed > best) best = speed, best_s = t_s;

@@ -25,7 +25,8 @@ class TaskPath {
   std::array<double, 3> at(double t_s) const { return fk_(joints_at(t_s)); }
   // Central difference of the path over one sample each side (the path repeats, trial after trial).
   std::array<double, 3> velocity_m_s(double t_s) const;
-  double fastest_time_s() const;
+  // The time of the fastest sample in [from_s, to_s) of the trial.
+  double fastest_time_s(double from_s, double to_s) const;
   std::array<double, 3> outward(double t_s, double length = 1.0) const;
 
  private:

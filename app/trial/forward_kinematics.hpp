@@ -15,4 +15,12 @@ using ForwardKinematics = std::function<std::array<double, 3>(const JointVector&
 // From the arm's URDF; empty (no end-effector plots) without the simulator. Throws on a bad URDF.
 ForwardKinematics make_forward_kinematics(const sim::ArmConfig& config);
 
+// Each joint's own inertia at a pose, M_jj(q) (kg m^2, the mass matrix's diagonal), and its URDF
+// damping: what the position gain rule linearises a joint with. Empty without the simulator.
+struct JointDynamics {
+  std::function<JointVector(const JointVector&)> inertia_kgm2;
+  JointVector damping_nms_per_rad{};
+};
+JointDynamics make_joint_dynamics(const sim::ArmConfig& config);
+
 }  // namespace purkinje::app

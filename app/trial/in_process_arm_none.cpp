@@ -10,5 +10,6 @@ std::unique_ptr<InProcessArm> make_in_process_arm(const sim::ArmConfig&) {
 }
 
 ForwardKinematics make_forward_kinematics(const sim::ArmConfig&) { return {}; }
+JointDynamics make_joint_dynamics(const sim::ArmConfig&) { return {}; }
 
 }  // namespace purkinje::app

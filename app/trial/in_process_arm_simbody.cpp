@@ -95,4 +95,23 @@ ForwardKinematics make_forward_kinematics(const sim::ArmConfig& config) {
   return [model](const JointVector& q) { return model->end_effector_position_m(q); };
 }
 
+JointDynamics make_joint_dynamics(const sim::ArmConfig& config) {
+  auto model = std::make_shared<const sim::ArmModel>(
+      sim::load_urdf_chain(config.urdf_path, config.base_link, config.joints), config.s1_assist);
+  JointDynamics d;
+  for (std::size_t j = 0; j < model->dof(); ++j) d.damping_nms_per_rad[j] = model->chain().joints[j].damping_nms_per_rad;
+  // At rest, tau(q, 0, e_j) - tau(q, 0, 0) is M's column j: gravity and the assist spring cancel.
+  d.inertia_kgm2 = [model](const JointVector& q) {
+    JointVector zero{}, m{};
+    const JointVector at_rest = model->inverse_dynamics_nm(q, zero, zero);
+    for (std::size_t j = 0; j < model->dof(); ++j) {
+      JointVector unit{};
+      unit[j] = 1.0;
+      m[j] = model->inverse_dynamics_nm(q, zero, unit)[j] - at_rest[j];
+    }
+    return m;
+  };
+  return d;
+}
+
 }  // namespace purkinje::app
