@@ -102,7 +102,7 @@ std::string frontier_figure(const std::vector<Measured>& all, const std::string&
   const std::string d = gnuplot_quoted("results/data/compliance_frontier.csv");
   std::ostringstream g;
   g << "set logscale xy\nset xlabel 'stiffness while tracking, 1 Hz, geometric mean over x, y, z (N/m)'\n"
-    << "set ylabel 'MAE, same instant (rad)'\nset key outside right\nset multiplot layout 1,2\n";
+    << "set ylabel 'MAE, same instant (rad)'\nset key top right\nset multiplot layout 1,2\n";
   for (const auto& [col, task] : {std::pair{3, "circle"}, std::pair{4, "eight"}})
     g << "set title '" << task << "'\nplot " << d << " skip 1 using ($1==0?$2:NaN):" << col
       << " with linespoints lw 2 pt 7 title 'position PID, gains x1 ... x1/32', " << d << " skip 1 using ($1==1?$2:NaN):"
