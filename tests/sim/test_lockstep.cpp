@@ -95,7 +95,7 @@ TEST(Lockstep, RejectsAnUnknownIntegrator) {
   try {
     SimbodyArm arm(c);
     FAIL() << "an unknown integrator was accepted";
-  } catch (const std::invalid_argument& e) {
+  } catch (const SimulationError& e) {
     EXPECT_STREQ(e.what(),
                  "ArmConfig.integrator must be \"ros2\", \"rk_merson\" or \"semi_explicit_euler2\", got \"euler\"");
   }

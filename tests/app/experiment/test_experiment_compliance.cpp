@@ -80,7 +80,7 @@ double forces_at(const fs::path& csv, const std::string& column, double trial) {
 
 // Obstacle trial 1, person trial 3, guide trial 5 (the plan's ContactTrials); 1 or 2 decimals.
 void expect_contact_table(const fs::path& out) {
-  const std::string n = R"(\s*([0-9.]+)(?: \(over\))?\s*)";
+  const std::string n = R"(\s*([0-9.]+)(?: \((?:over|inside)\))?\s*)";
   const std::regex row(R"(^\| ([a-z0-9/ ]+) \|)" + n + R"(\|)" + n + R"(\|)" + n + R"(\|)" + n + R"(\|\s*([0-9.\-]+)\s*\|)"
                        R"(\s*([0-9.\-]+)\s*\|)" + n + R"(\|$)");
   std::size_t rows = 0;
