@@ -16,6 +16,7 @@ find_package(Simbody QUIET)  # only for the version string in summary.json
 add_library(purkinje_app_config STATIC
   config/yaml_reader.cpp
   config/arm_config_file.cpp
+  config/identified_dynamics_file.cpp
   config/task_config.cpp
   config/dds_config_file.cpp
   config/config_paths.cpp
@@ -57,6 +58,10 @@ add_library(purkinje_app_run STATIC
   run/controller_factory.cpp
   run/run_events.cpp
   run/start_approach.cpp
+  run/run_safety.cpp
+  run/live_topics.cpp
+  run/dds_run_record.cpp
+  run/run_folder.cpp
   run/checkpoint.cpp
   run/checkpoint_resume.cpp
   run/trials_csv.cpp
@@ -83,10 +88,17 @@ add_library(purkinje_app_experiment STATIC
   experiment/stiffness.cpp
   experiment/compliance_plan.cpp
   experiment/compliance_measure.cpp
-  experiment/compliance_report.cpp)
+  experiment/compliance_report.cpp
+
+  experiment/stage_progress.cpp
+  experiment/slurm_runner.cpp
+  experiment/sweep_file.cpp
+  experiment/sweep_plan.cpp
+  experiment/sweep_report.cpp
+  experiment/sweep_command.cpp)
 target_link_libraries(purkinje_app_experiment PUBLIC purkinje_app_run)
 
-# tools/: plugins, bench, soak, ctl, sim-robot, validate-dynamics.
+# tools/: plugins, bench, soak, ctl, sim-robot, validate-dynamics, identify-dynamics.
 add_library(purkinje_app_tools STATIC
   tools/tools_cli.cpp
   tools/commands.cpp
@@ -98,7 +110,8 @@ add_library(purkinje_app_tools STATIC
   tools/process_memory.cpp)
 target_link_libraries(purkinje_app_tools PUBLIC purkinje_app_run purkinje::cerebellum)
 if(TARGET purkinje::sim_simbody)
-  target_sources(purkinje_app_tools PRIVATE tools/sim_commands.cpp tools/bench_loop.cpp tools/sim_robot.cpp)
+  target_sources(purkinje_app_tools PRIVATE tools/sim_commands.cpp tools/bench_loop.cpp tools/sim_robot.cpp
+    tools/sim_robot_state.cpp tools/identify_dynamics.cpp)
   target_link_libraries(purkinje_app_tools PUBLIC purkinje::dynamics_validation)
 endif()
 

@@ -70,6 +70,8 @@ std::string edited_arm_yaml(const TaskConfig& t, const Params& lines, const std:
     if (line.rfind("urdf:", 0) == 0) {
       line = "urdf: " + fs::absolute(t.arm.urdf_path).string();
       urdf = true;
+    } else if (line.rfind("dynamics:", 0) == 0 && t.arm.dynamics) {
+      line = "dynamics: " + fs::absolute(t.arm.dynamics->source).string();
     }
     for (std::size_t i = 0; i < lines.size(); ++i)
       if (line.rfind(lines[i].first, 0) == 0) line = lines[i].first + " " + lines[i].second, found[i] = true;

@@ -5,6 +5,7 @@
 #include "run/checkpoint.hpp"
 #include "run/checkpoint_resume.hpp"
 #include "run/child_program.hpp"
+#include "run/dds_run_record.hpp"
 #include "run/interrupt.hpp"
 #include "run/plots.hpp"
 #include "run/task_run.hpp"
@@ -28,7 +29,7 @@ void TaskRun::finish() {
   if (totals_.stale_ticks > 0)
     std::fprintf(stderr, "purkinje: warning: no fresh state for %llu ticks; the loop held (see summary.json faults)\n",
                  static_cast<unsigned long long>(totals_.stale_ticks));
-  if (hw_.over_dds()) record_dds();
+  if (hw_.over_dds()) record_dds(hw_.dds_file, hw_.cyclonedds_uri, *hw_.dds, totals_);
   totals_.telemetry_dropped = loop_.telemetry_dropped();
   totals_.controller_state_saved = primary_->save_state((fs::path(out_dir_) / "controller_state.bin").string());
   write_summary();
@@ -77,29 +78,6 @@ void TaskRun::record_estop() {
   totals_.events.push_back(estop);
   std::fprintf(stderr, "purkinje: emergency stop at trial %llu (tick %llu): the arm was held from then on\n",
                static_cast<unsigned long long>(totals_.estop_trial), static_cast<unsigned long long>(totals_.estop_tick));
-}
-
-void TaskRun::record_dds() {
-  const hal::DdsConfig& c = hw_.dds_file.dds;
-  totals_.dds_settings = {{"config", hw_.dds_file.file},
-                          {"domain_id", std::to_string(c.domain_id)},
-                          {"state_topic", c.state_topic},
-                          {"command_topic", c.command_topic},
-                          {"cyclonedds_uri", hw_.cyclonedds_uri},
-                          {"stale_after_ticks", std::to_string(c.stale_after_ticks)}};
-  const hal::DdsCounters n = hw_.dds->counters();
-  totals_.dds_counters = {{"accepted", n.accepted},
-                          {"rejected_size", n.rejected_size},
-                          {"rejected_missing_joint", n.rejected_missing_joint},
-                          {"rejected_non_finite", n.rejected_non_finite},
-                          {"rejected_old_stamp", n.rejected_old_stamp},
-                          {"unknown_names", n.unknown_names},
-                          {"stale_reads", n.stale_reads},
-                          {"stale_episodes", n.stale_episodes},
-                          {"commands_dropped", n.commands_dropped},
-                          {"commands_published", n.commands_published},
-                          {"commands_superseded", n.commands_superseded},
-                          {"publish_errors", n.publish_errors}};
 }
 
 void TaskRun::write_summary() {

@@ -24,6 +24,7 @@
 #include "purkinje/services/rt_setup.hpp"
 #include "purkinje/services/telemetry_logger.hpp"
 #include "run/controller_factory.hpp"
+#include "run/live_topics.hpp"
 #include "run/run_events.hpp"
 #include "run/run_hardware.hpp"
 #include "run/run_input.hpp"
@@ -37,20 +38,23 @@ namespace purkinje::app {
 
 class InterruptGuard;
 class Progress;
+class RunFolder;
 
 class TaskRun {
  public:
   // Loads, configures and registers the task's controllers (its controller, fallback and
   // scheduled switches) on a loop over `hardware`, which must outlive the run; on
-  // --resume restores the checkpoint's learned state. Throws ConfigError, SwitchError,
-  // CheckpointError ("--resume: ...").
+  // --resume takes the folder (run_folder.hpp) and restores the checkpoint's learned state.
+  // Throws ConfigError, SwitchError, CheckpointError ("--resume: ..."), RunFolderError.
   TaskRun(RunInput input, RunHardware& hardware);
   ~TaskRun();
   TaskRun(const TaskRun&) = delete;
   TaskRun& operator=(const TaskRun&) = delete;
 
-  // The output folder (created), the run record (a fresh run), trials.csv (resumed: cut back
-  // to the checkpoint) and the telemetry logger. Throws ResourceError, CheckpointError.
+  // The output folder (created and held: run_folder.hpp; one with an earlier run's outputs
+  // refused unless RunOptions::replace), the run record (a fresh run), trials.csv (resumed:
+  // cut back to the checkpoint) and the telemetry logger. Throws RunFolderError,
+  // ResourceError, CheckpointError.
   void open_outputs();
   // Ctrl-C, the control socket and, over DDS, the wait for state and the move to the start
   // pose; then the trials, each scored into trials.csv and checkpointed every N. A loop that
@@ -72,6 +76,7 @@ class TaskRun {
   void register_controllers();
   void register_controller(const std::string& spec, const std::string& where);
   void set_fallback();
+  void hold_folder();
   void restore_state();
   void init_totals();
   void open_telemetry();
@@ -79,13 +84,13 @@ class TaskRun {
   void approach_start_pose();
   bool wait_for_dds_state();
   void move_to_start();
+  bool reapproach_if_held(std::uint64_t trial);
   bool run_trial(std::uint64_t trial, TrialPerturbations& previous, Progress& progress);
   void begin_trial(std::uint64_t trial, TrialPerturbations& previous);
   void score_trial(std::uint64_t trial, std::uint64_t overruns_before, Progress& progress);
   void checkpoint(std::uint64_t trials_done);
   void collect_telemetry();
   void record_estop();
-  void record_dds();
   void write_summary();
   void plot();
   std::uint64_t run_ticks_now() const;
@@ -107,12 +112,14 @@ class TaskRun {
   RunEventLog events_;
   std::vector<std::string> short_names_;
   std::string out_dir_;
+  std::unique_ptr<RunFolder> folder_;  // held until the run's last file is written
   std::uint64_t task_fnv_ = 0;  // of the task as the run started
   std::unique_ptr<TrialsCsv> trials_csv_;
   std::unique_ptr<TelemetryRing> ring_;
   std::unique_ptr<TelemetryLogger> logger_;
   RtReport rt_;
   std::unique_ptr<InterruptGuard> interrupt_;  // from the trials to the end of the wrap-up
+  std::unique_ptr<LiveTopics> live_;           // over DDS with live topics: wraps observer_
   std::uint64_t overruns_at_start_ = 0;
   std::uint64_t ticks_at_start_ = 0;
   std::int64_t tick_offset_ = 0;  // the whole run's ticks minus this process's loop's

@@ -12,6 +12,7 @@
 #include "tools/soak.hpp"
 #ifdef PURKINJE_WITH_SIM
 #include "tools/bench_loop.hpp"
+#include "tools/identify_dynamics.hpp"
 #include "tools/sim_commands.hpp"
 #include "tools/sim_robot.hpp"
 #endif
@@ -128,6 +129,27 @@ void add_validate_dynamics(CLI::App& app) {
   cmd->add_option("--urdf", o->urdf, "URDF of the arm")->check(CLI::ExistingFile);
   cmd->callback([o] { exit_with(validate_dynamics(o->recordings, o->urdf, !o->no_assist_spring, o->json)); });
 }
+
+void add_identify_dynamics(CLI::App& app) {
+  auto o = std::make_shared<IdentifyDynamicsOptions>();
+  o->arm_file = default_arm_file();
+  auto holdout = std::make_shared<std::size_t>(0);
+  CLI::App* cmd = app.add_subcommand(
+      "identify-dynamics", "Identify the arm's inertia and joint friction from recordings; score them on held-out files");
+  cmd->add_option("files", o->files, "Recording CSV files")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--arm", o->arm_file, "Arm configuration (URDF, joints, assist spring)")->check(CLI::ExistingFile);
+  cmd->add_option("--out", o->out_file, "Parameter file to write (an arm's `dynamics:` names it)");
+  CLI::Option* holdout_opt =
+      cmd->add_option("--holdout", *holdout, "Files held out of the fit and scored (default: a quarter)")
+          ->check(CLI::Range(std::size_t{0}, std::size_t{100000}));
+  cmd->add_option("--test", o->test_files, "Files scored only, never fitted (instead of --holdout)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--json", o->json, "Print JSON");
+  cmd->callback([o, holdout, holdout_opt] {
+    if (*holdout_opt) o->holdout = *holdout;
+    exit_with(identify_dynamics(*o));
+  });
+}
 #endif
 
 }  // namespace
@@ -147,6 +169,7 @@ void add_tools_commands(CLI::App& app) {
   add_bench_sim(*bench);
   add_bench_loop(*bench);
   add_validate_dynamics(app);
+  add_identify_dynamics(app);
 #endif
 }
 

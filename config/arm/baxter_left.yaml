@@ -41,7 +41,7 @@ s1_assist_spring:
 # position mode, the PID's rate), split only when its error estimate exceeds the accuracy.
 # Against a converged run, 2 s of `bench sim`'s motion: within 2e-5 rad (torque mode) and
 # 4e-7 rad (position mode); RK-Merson capped at 1 ms (rk_merson, 1e-4, 1e-3) within 2e-8 and
-# 3e-7 rad, at 10 evaluations a period against 2 and 4 (tests/sim/integration_accuracy_test.cpp).
+# 3e-7 rad, at 10 evaluations a period against 2 and 4 (tests/sim/test_integration_accuracy.cpp).
 integrator: ros2
 integrator_accuracy: 3.0e-3
 integrator_max_step_s: 2.0e-3
