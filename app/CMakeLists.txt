@@ -79,9 +79,17 @@ target_compile_definitions(purkinje_app_run PRIVATE
 add_library(purkinje_app_experiment STATIC
   experiment/experiment_command.cpp
   experiment/plan.cpp
+  experiment/stage_builder.cpp
+  experiment/task_path.cpp
+  experiment/gain_rule.cpp
   experiment/runner.cpp
   experiment/report.cpp
   experiment/figures.cpp
+  experiment/stiffness.cpp
+  experiment/compliance_plan.cpp
+  experiment/compliance_measure.cpp
+  experiment/compliance_report.cpp
+
   experiment/stage_progress.cpp
   experiment/slurm_runner.cpp
   experiment/sweep_file.cpp

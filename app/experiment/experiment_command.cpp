@@ -5,10 +5,15 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "config/config_paths.hpp"
 #include "config/exit_code.hpp"
+#include "experiment/compliance_plan.hpp"
+#include "experiment/compliance_report.hpp"
 #include "experiment/plan.hpp"
 #include "experiment/report.hpp"
 #include "experiment/runner.hpp"
@@ -69,23 +74,22 @@ void add_executor_options(CLI::App& command, ExecutorOptions& e) {
       ->allow_extra_args(false);
 }
 
-int experiment_paper(const ExperimentOptions& options) {
-  std::string out_dir = options.out_dir;
-  if (out_dir.empty()) out_dir = "runs/paper-" + timestamp();
-  Plan plan;
-  try {
-    plan = make_plan(config_dir(), out_dir, options.quick);
-  } catch (const std::exception& e) {
-    return report_error(e);
-  }
+namespace {
+
+using WriteReport = std::function<std::vector<std::string>(const std::vector<StageOutcome>&, const ReportRun&)>;
+
+// Runs a plan's stages into out_dir (or keeps them: --resume, --report-only), then its report.
+int run_experiment(const std::string& name, const ExperimentOptions& options, const std::string& out_dir,
+                   const Plan& plan, const WriteReport& write) {
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) {
     std::fprintf(stderr, "purkinje: %s: cannot create the output folder: %s\n", out_dir.c_str(), ec.message().c_str());
     return 1;
   }
-  std::fprintf(stderr, "purkinje: experiment paper%s: %zu stages, %s, into %s\n", options.quick ? " --quick" : "",
-               plan.stages.size(), executor_label(options.executor).c_str(), out_dir.c_str());
+  std::fprintf(stderr, "purkinje: experiment %s%s: %zu stages, %s, into %s\n", name.c_str(),
+               options.quick ? " --quick" : "", plan.stages.size(), executor_label(options.executor).c_str(),
+               out_dir.c_str());
   const auto start = std::chrono::steady_clock::now();
   // --resume: a stage stages.csv records as ok keeps its results (an interrupted or extended
   // experiment goes on from there); the wall time adds up over the invocations.
@@ -99,12 +103,17 @@ int experiment_paper(const ExperimentOptions& options) {
     return report_error(e);
   }
   ReportRun run;
-  run.command = std::string("purkinje experiment paper") + (options.quick ? " --quick" : "") + " " +
+  run.command = "purkinje experiment " + name + (options.quick ? " --quick" : "") + " " +
                 executor_flags(options.executor) + (options.resume ? " --resume" : "");
   run.wall_s = wall_before_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (options.report_only) run.wall_s = recorded_wall_s(out_dir);
   else save_outcomes(outcomes, run.wall_s, out_dir);
-  const std::vector<std::string> warnings = write_report(plan, outcomes, out_dir, run);
+  std::vector<std::string> warnings;
+  try {
+    warnings = write(outcomes, run);
+  } catch (const std::exception& e) {
+    return report_error(e);
+  }
   for (const std::string& w : warnings) std::fprintf(stderr, "purkinje: warning: %s\n", w.c_str());
   bool all_ok = true;
   for (const StageOutcome& o : outcomes) all_ok = all_ok && o.ok;
@@ -113,18 +122,65 @@ int experiment_paper(const ExperimentOptions& options) {
   return all_ok ? 0 : 1;
 }
 
-void add_experiment_commands(CLI::App& app) {
+std::string out_dir_or(const ExperimentOptions& options, const std::string& stem) {
+  return options.out_dir.empty() ? "runs/" + stem + "-" + timestamp() : options.out_dir;
+}
+
+}  // namespace
+
+int experiment_paper(const ExperimentOptions& options) {
+  const std::string out_dir = out_dir_or(options, "paper");
+  Plan plan;
+  try {
+    plan = make_plan(config_dir(), out_dir, options.quick);
+  } catch (const std::exception& e) {
+    return report_error(e);
+  }
+  return run_experiment("paper", options, out_dir, plan, [&](const std::vector<StageOutcome>& o, const ReportRun& r) {
+    return write_report(plan, o, out_dir, r);
+  });
+}
+
+int experiment_compliance(const ExperimentOptions& options) {
+  const std::string out_dir = out_dir_or(options, "compliance");
+  CompliancePlan plan;
+  try {
+    plan = make_compliance_plan(config_dir(), out_dir, options.quick);
+  } catch (const std::exception& e) {
+    return report_error(e);
+  }
+  return run_experiment("compliance", options, out_dir, plan.plan,
+                        [&](const std::vector<StageOutcome>& o, const ReportRun& r) {
+                          return write_compliance_report(plan, o, out_dir, r);
+                        });
+}
+
+namespace {
+
+// An experiment's subcommand: its options, then `run` on them.
+void add_experiment(CLI::App* experiment, const char* name, const char* help, const char* quick_help,
+                    int (*run)(const ExperimentOptions&)) {
   auto options = std::make_shared<ExperimentOptions>();
+  CLI::App* cmd = experiment->add_subcommand(name, help);
+  cmd->add_option("--out", options->out_dir, std::string("Output folder (default: runs/") + name + "-<timestamp>)");
+  cmd->add_flag("--quick", options->quick, quick_help);
+  add_executor_options(*cmd, options->executor);
+  cmd->add_flag("--report-only", options->report_only, "Only rewrite RESULTS.md from the stages already in --out");
+  cmd->add_flag("--resume", options->resume, "Keep the stages --out records as done; run the others");
+  cmd->callback([options, run] { exit_with(run(*options)); });
+}
+
+}  // namespace
+
+void add_experiment_commands(CLI::App& app) {
   CLI::App* experiment = app.add_subcommand("experiment", "Reproduce a paper's experiments");
   experiment->require_subcommand(1);
-  CLI::App* paper = experiment->add_subcommand(
-      "paper", "Abadia et al. Sec. III on the simulated arm, both controllers; writes RESULTS.md and results/*.png");
-  paper->add_option("--out", options->out_dir, "Output folder (default: runs/paper-<timestamp>)");
-  paper->add_flag("--quick", options->quick, "A short version (few trials, a reduced network), for CI");
-  add_executor_options(*paper, options->executor);
-  paper->add_flag("--report-only", options->report_only, "Only rewrite RESULTS.md from the stages already in --out");
-  paper->add_flag("--resume", options->resume, "Keep the stages --out records as done; run the others");
-  paper->callback([options] { exit_with(experiment_paper(*options)); });
+  add_experiment(experiment, "paper",
+                 "Abadia et al. Sec. III on the simulated arm, both controllers; writes RESULTS.md and results/*.png",
+                 "A short version (few trials, a reduced network), for CI", experiment_paper);
+  add_experiment(experiment, "compliance",
+                 "Stiffness, contact force and the accuracy-compliance frontier per controller; writes RESULTS.md",
+                 "A short version (two PID scales, one point, few learning trials), for CI", experiment_compliance);
   add_sweep_command(*experiment);
 }
 

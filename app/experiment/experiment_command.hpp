@@ -1,6 +1,6 @@
-// `purkinje experiment paper`: the experiments of Abadia et al. Sec. III on the simulated arm,
-// for the cerebellar controller and the factory position control, each stage a child
-// `purkinje run`, then the report (RESULTS.md, results/*.png) from the stages' CSV files.
+// `purkinje experiment paper` (Abadia et al. Sec. III on the simulated arm, the cerebellar
+// controller beside the factory position control) and `experiment compliance`: each stage a
+// child `purkinje run` on the chosen executor, then the report from the stages' CSV files.
 #pragma once
 
 #include <string>
@@ -32,11 +32,11 @@ std::vector<StageOutcome> execute_stages(const Plan& plan, const std::string& ou
 // "2 at a time" / "as a Slurm job array"; the flags that chose it, for the record.
 std::string executor_label(const ExecutorOptions& executor);
 std::string executor_flags(const ExecutorOptions& executor);
-// --jobs, --executor and the Slurm resources, on `paper` and `sweep`.
+// --jobs, --executor and the Slurm resources, on `paper`, `compliance` and `sweep`.
 void add_executor_options(CLI::App& command, ExecutorOptions& executor);
 
 struct ExperimentOptions {
-  std::string out_dir;  // empty: runs/paper-<timestamp>
+  std::string out_dir;  // empty: runs/<experiment>-<timestamp>
   bool quick = false;   // few trials and a reduced network: checks the pipeline, not the science
   ExecutorOptions executor;
   bool report_only = false;  // rewrite RESULTS.md from the CSV files already in out_dir
@@ -46,8 +46,10 @@ struct ExperimentOptions {
 // Exit 0 when every stage ran and the report was written; 1 when a stage failed (the report
 // is still written from what exists); 2 on a configuration error.
 int experiment_paper(const ExperimentOptions& options);
+// `experiment compliance`: the same, with the compliance plan and report (runs/compliance-<timestamp>).
+int experiment_compliance(const ExperimentOptions& options);
 
-// `experiment paper` on the command line.
+// `experiment paper`, `experiment compliance` and `experiment sweep` on the command line.
 void add_experiment_commands(CLI::App& app);
 
 }  // namespace purkinje::app

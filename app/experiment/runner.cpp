@@ -247,7 +247,7 @@ bool StopOnSignal::requested() const { return g_stop != 0; }
 void write_stage_files(const Stage& stage, const std::string& dir) {
   fs::create_directories(dir);
   std::ofstream((fs::path(dir) / "task.yaml").string()) << stage.task_yaml;
-  if (!stage.arm_yaml.empty()) std::ofstream((fs::path(dir) / "arm.yaml").string()) << stage.arm_yaml;
+  for (const auto& [name, text] : stage.files) std::ofstream((fs::path(dir) / name).string()) << text;
 }
 
 std::string telemetry_argument(const Stage& stage) {

@@ -198,7 +198,7 @@ SweepPlan make_sweep_plan(const SweepFile& sweep, const std::string& out_dir) {
       s.trials = sweep.trials;
       const StageText text = writer.text(sp.points[i], seed, fs::absolute(fs::path(out_dir) / s.name));
       s.task_yaml = text.task_yaml;
-      s.arm_yaml = text.arm_yaml;
+      if (!text.arm_yaml.empty()) s.files.emplace_back("arm.yaml", text.arm_yaml);
       sp.plan.stages.push_back(std::move(s));
     }
   sp.plan.final_window_trials = sweep.final_window_trials;

@@ -38,3 +38,23 @@ set_tests_properties(app.slurm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm_cl
 gtest_discover_tests(test_app_sweep_slurm TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120
   FIXTURES_REQUIRED slurm_cluster LABELS slurm RESOURCE_LOCK slurm_cluster
   ENVIRONMENT "PURKINJE_SLURM_CLUSTER=${slurm_cluster}" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+
+# The stiffness estimator against analytic plants (a link under a PD, with a series spring, a
+# 2-link arm, a driven mass-spring-damper); well under a second.
+add_executable(test_app_stiffness test_stiffness.cpp)
+target_link_libraries(test_app_stiffness PRIVATE purkinje::app GTest::gtest_main)
+gtest_discover_tests(test_app_stiffness TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)
+
+# `experiment compliance --quick` (~100 s here, loaded): its tables against the stages' own CSV files.
+add_executable(test_app_experiment_compliance test_experiment_compliance.cpp)
+target_link_libraries(test_app_experiment_compliance PRIVATE GTest::gtest_main)
+target_compile_definitions(test_app_experiment_compliance PRIVATE
+  PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PURKINJE_PROGRAM="$<TARGET_FILE:purkinje>")
+add_dependencies(test_app_experiment_compliance purkinje)
+foreach(plugin cerebellar position factory hold)
+  if(TARGET purkinje_controller_${plugin})
+    add_dependencies(test_app_experiment_compliance purkinje_controller_${plugin})
+  endif()
+endforeach()
+gtest_discover_tests(test_app_experiment_compliance TEST_PREFIX "app." DISCOVERY_TIMEOUT 30
+  PROPERTIES TIMEOUT 600 LABELS slow)

@@ -139,7 +139,9 @@ TEST(SweepPlan, StiffnessScaleWritesTheStagesArmFile) {
   ASSERT_EQ(sp.plan.stages.size(), 1u);
   const Stage& s = sp.plan.stages[0];
   fs::create_directories(dir.path() / "out" / s.name);
-  dir.write("out/" + s.name + "/arm.yaml", s.arm_yaml);
+  ASSERT_EQ(s.files.size(), 1u);
+  ASSERT_EQ(s.files[0].first, "arm.yaml");
+  dir.write("out/" + s.name + "/arm.yaml", s.files[0].second);
   const TaskConfig t = load_task(dir.write("out/" + s.name + "/task.yaml", s.task_yaml));
   // baxter_left.yaml: 843 N m/rad at the shoulder, 250 at the wrist.
   EXPECT_DOUBLE_EQ(t.arm.sea[0].stiffness_nm_per_rad, 421.5);
