@@ -292,6 +292,12 @@ void write_warnings(std::ostream& md, const std::vector<StageOutcome>& outcomes,
   for (const std::string& w : warnings) md << "- " << w << "\n";
 }
 
+// The compliance experiment reports on its own (experiment compliance); the paper's results point to it.
+static void write_compliance_pointer(std::ostream& md) {
+  md << "\n## Compliance\n\nStiffness, contact force against ISO/TS 15066 and the accuracy-compliance frontier per\n"
+        "controller, from `purkinje experiment compliance`: [docs/compliance.md](compliance.md).\n";
+}
+
 std::vector<std::string> write_report(const Plan& plan, const std::vector<StageOutcome>& outcomes,
                                       const std::string& out_dir, const ReportRun& run) {
   std::vector<std::string> warnings;
@@ -315,6 +321,7 @@ std::vector<std::string> write_report(const Plan& plan, const std::vector<StageO
   write_unseen(md, r);
   write_sensitivity(md, r);
   write_warnings(md, outcomes, warnings);
+  write_compliance_pointer(md);
   std::ofstream((fs::path(out_dir) / "RESULTS.md").string()) << md.str();
   return warnings;
 }
