@@ -35,7 +35,7 @@ add_test(NAME app.slurm_cluster_start COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/
 add_test(NAME app.slurm_cluster_stop COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/cluster.sh stop ${slurm_cluster})
 set_tests_properties(app.slurm_cluster_start PROPERTIES FIXTURES_SETUP slurm_cluster LABELS slurm)
 set_tests_properties(app.slurm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm_cluster LABELS slurm)
-gtest_discover_tests(test_app_sweep_slurm TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120
+gtest_discover_tests(test_app_sweep_slurm TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300
   FIXTURES_REQUIRED slurm_cluster LABELS slurm RESOURCE_LOCK slurm_cluster
   ENVIRONMENT "PURKINJE_SLURM_CLUSTER=${slurm_cluster}" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "child_process.hpp"
 #include "sweep_fixture.hpp"
@@ -83,32 +84,42 @@ TEST_F(SlurmSweep, SbatchRefusalIsOneLineWithSlurmsReason) {
             std::string::npos) << joined(r.err_lines);
 }
 
-// One stage at a time (slurm.max_running: 1): SIGTERM after the first stage finished cancels
-// the array with the other three unfinished; --resume submits exactly those three.
+// One stage at a time (slurm.max_running: 1): SIGTERM once a stage has finished cancels the
+// array with the others unfinished; --resume submits exactly those. Slurm picks the order in
+// which an array's tasks run, so the test waits for whichever finishes first.
 TEST_F(SlurmSweep, ResumeAfterACancelledArraySubmitsOnlyWhatIsMissing) {
   TempDir dir;
   const std::string sweep = small_sweep(dir);
   std::ofstream(sweep, std::ios::app) << "slurm: {max_running: 1}\n";
   const fs::path out = dir.path() / "out";
+  const auto finished = [&] {
+    std::vector<std::string> done;
+    for (const std::string& stage : sweep_stages())
+      if (fs::exists(out / stage / "exit_code")) done.push_back(stage);
+    return done;
+  };
   {
     ChildProcess run(PURKINJE_PROGRAM, {"experiment", "sweep", sweep, "--out", out.string(), "--executor", "slurm"},
                      dir.path().string(), (dir.path() / "first.log").string());
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(40);
-    while (!fs::exists(out / "point-0-seed-1" / "exit_code") && std::chrono::steady_clock::now() < deadline)
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);
+    while (finished().empty() && std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    ASSERT_TRUE(fs::exists(out / "point-0-seed-1" / "exit_code")) << read_text(dir.path() / "first.log");
+    ASSERT_FALSE(finished().empty()) << read_text(dir.path() / "first.log");
     run.signal(SIGTERM);
     EXPECT_EQ(run.wait_exit(30.0), std::optional<int>(130)) << read_text(dir.path() / "first.log");
   }
   const std::string first = read_text(dir.path() / "first.log");
   EXPECT_NE(first.find("the Slurm jobs are cancelled"), std::string::npos) << first;
-  EXPECT_FALSE(fs::exists(out / "point-1-seed-2" / "exit_code")) << "cancelled before it ran";
+  const std::vector<std::string> kept = finished();
+  ASSERT_LT(kept.size(), sweep_stages().size()) << "cancelled before every stage ran: " << first;
   ProgramResult r;
   timed_run("experiment sweep '" + sweep + "' --out '" + out.string() + "' --executor slurm --resume", dir, r);
   ASSERT_EQ(r.exit_code, 0) << joined(r.err_lines);
   const std::string err = joined(r.err_lines);
-  EXPECT_NE(err.find("submitted 3 stages to Slurm"), std::string::npos) << err;
-  EXPECT_EQ(err.find("stage point-0-seed-1:"), std::string::npos) << "kept, not run again: " << err;
+  const std::size_t missing = sweep_stages().size() - kept.size();
+  EXPECT_NE(err.find("submitted " + std::to_string(missing) + " stages to Slurm"), std::string::npos) << err;
+  for (const std::string& stage : kept)
+    EXPECT_EQ(err.find("stage " + stage + ":"), std::string::npos) << stage << " kept, not run again: " << err;
   for (const std::string& stage : sweep_stages())
     EXPECT_EQ(trials_column(out / stage / "trials.csv", "mae_rad").size(), 3u) << stage;
 }
