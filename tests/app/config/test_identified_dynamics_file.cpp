@@ -143,7 +143,7 @@ TEST(IdentifiedDynamicsFile, AnotherAssistSpringIsRefused) {
 }
 
 TEST(IdentifiedDynamicsFile, ALinkBreakingTheTriangleInequalityIsRefused) {
-  const sim::Inertial& s0 = report().dynamics.links[0];
+  const sim::Inertial s0 = report().dynamics.links[0];  // a copy: report() returns a temporary
   std::ostringstream impossible;
   impossible << "inertia_com_kgm2: [" << 3.0 * s0.inertia_com_kgm2[1];
   std::ostringstream written;

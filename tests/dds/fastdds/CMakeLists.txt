@@ -38,5 +38,8 @@ add_dependencies(purkinje_fastdds_tests purkinje)
 if(TARGET purkinje_controller_position)
   add_dependencies(purkinje_fastdds_tests purkinje_controller_position)
 endif()
+# Label fastdds: left out of the asan run, where Debian's libfastrtps 2.9 (a test-only peer,
+# not built with the sanitizers) reports its own new-delete-type-mismatch in ~RTPSReader.
 gtest_discover_tests(purkinje_fastdds_tests TEST_PREFIX "dds.fastdds." DISCOVERY_TIMEOUT 30 PROPERTIES
-  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/dds/cyclonedds-loopback.xml" TIMEOUT 240)
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/dds/cyclonedds-loopback.xml" TIMEOUT 240
+  LABELS fastdds)
