@@ -55,7 +55,7 @@ endif()
 
 # The DDS configuration file (the app's reader and the backend's check of the wire settings).
 purkinje_add_fuzzer(dds_config ${app_src}/config/dds_config_file.cpp ${app_src}/config/yaml_reader.cpp
-  ${PROJECT_SOURCE_DIR}/hal/dds/src/dds_config.cpp)
+  ${PROJECT_SOURCE_DIR}/hal/dds/src/dds_config.cpp ${PROJECT_SOURCE_DIR}/hal/dds/src/ros_environment.cpp)
 target_include_directories(fuzz_dds_config PRIVATE ${app_src} ${PROJECT_SOURCE_DIR}/hal/dds/include)
 target_link_libraries(fuzz_dds_config PRIVATE purkinje::types yaml-cpp)
 
