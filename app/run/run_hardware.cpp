@@ -1,5 +1,7 @@
 #include "run/run_hardware.hpp"
 
+#include <cstdio>
+
 #include "config/error_context.hpp"
 #include "purkinje/services/rt_setup.hpp"
 #include "purkinje/types/error.hpp"
@@ -50,6 +52,16 @@ RunHardware open_dds_robot(const RunInput& in) {
   }
   hw.dds = naming_file<DdsError>(hw.dds_file.file, [&] { return std::make_unique<hal::DdsHardware>(hw.dds_file.dds); });
   hw.hardware = hw.dds.get();
+  if (!hw.hardware->supports(CommandMode::kPosition)) {
+    // Unsuppressed, a Baxter adds its own gravity compensation to every torque command.
+    const bool robot_compensates = !hw.dds_file.dds.suppress_gravity_compensation;
+    hw.torque_hold =
+        naming_file<UrdfError>(task.arm_file, [&] { return make_gravity_hold(task.arm, robot_compensates); });
+    if (hw.torque_hold == nullptr)
+      std::fprintf(stderr, "purkinje: warning: %s offers no position mode and this build has no arm model: the "
+                   "loop's hold is zero torque, so the robot needs its own command-timeout hold\n",
+                   hw.dds_file.file.c_str());
+  }
   return hw;
 }
 

@@ -22,6 +22,7 @@ struct RunHardware {
   DdsFile dds_file;
   std::string cyclonedds_uri;             // the Cyclone configuration in effect (dds)
   ForwardKinematics fk;                   // for the end-effector plot; empty: none
+  std::unique_ptr<TorqueHold> torque_hold; // the loop's hold on an arm without position mode; null: zero torque
   HardwareInterface* hardware = nullptr;  // the one of them the loop drives
 
   bool over_dds() const { return dds != nullptr; }

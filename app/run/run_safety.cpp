@@ -16,8 +16,8 @@ CommandGuardConfig command_bounds(const TaskConfig& task) {
   return bounds;
 }
 
-bool use_hold_fallback(const TaskConfig& task, const HardwareInterface& hardware, ControlLoop& loop) {
-  if (task.fallback_given || !hardware.supports(CommandMode::kPosition)) return false;
+bool use_hold_fallback(const TaskConfig& task, ControlLoop& loop) {
+  if (task.fallback_given || !loop.can_hold()) return false;
   return loop.set_hold_fallback(true).is_ok();
 }
 

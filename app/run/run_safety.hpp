@@ -18,10 +18,11 @@ namespace purkinje::app {
 // Throws ConfigError naming the arm file when the URDF cannot be read.
 CommandGuardConfig command_bounds(const TaskConfig& task);
 
-// A task that names no fallback gets the safest one the arm offers: the loop's own POSITION
-// hold at the measured pose when it has position mode (then true: the task's default `hold`
-// plugin is still loaded, for `ctl switch hold`, but is not the fallback), else `hold` (torque).
-bool use_hold_fallback(const TaskConfig& task, const HardwareInterface& hardware, ControlLoop& loop);
+// A task that names no fallback gets the safest one the arm offers: the loop's own hold at the
+// measured pose, POSITION where the arm has it, else its torque hold (gravity-compensated, see
+// make_gravity_hold); then true: the task's default `hold` plugin is still loaded, for
+// `ctl switch hold`, but is not the fallback. Else (a torque-only arm and no model) `hold`.
+bool use_hold_fallback(const TaskConfig& task, ControlLoop& loop);
 
 // The position ramp from where the arm is to `target` (at most settings.max_speed_rad_s,
 // then settings.settle_s of hold), with StartApproach in charge of the loop. Returns the

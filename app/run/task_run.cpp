@@ -45,6 +45,7 @@ TaskRun::TaskRun(RunInput input, RunHardware& hardware)
       observer_(metrics_, hw_.arm.get()),
       events_(loop_.ticks_done(), in_.task.samples_per_trial),
       short_names_(kJointShortNames.begin(), kJointShortNames.begin() + in_.trajectory.dof) {
+  loop_.set_torque_hold(hw_.torque_hold.get());
   register_controllers();
   manager_.set_loader([this](const std::string& path) { return factory_.make(path); });
   if (in_.resume) {
@@ -59,7 +60,7 @@ TaskRun::~TaskRun() = default;
 // a switch only hands over.
 void TaskRun::register_controllers() {
   const TaskConfig& task = in_.task;
-  const bool hold_fallback = use_hold_fallback(task, *hw_.hardware, loop_);
+  const bool hold_fallback = use_hold_fallback(task, loop_);
   if (hold_fallback) totals_.fallback = kLoopHoldName;
   try {
     register_controller(in_.controller_name, "");

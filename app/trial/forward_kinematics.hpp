@@ -4,7 +4,9 @@
 
 #include <array>
 #include <functional>
+#include <memory>
 
+#include "purkinje/loop/torque_hold.hpp"
 #include "purkinje/sim/arm_config.hpp"
 #include "purkinje/types/joint_types.hpp"
 
@@ -22,5 +24,12 @@ struct JointDynamics {
   JointVector damping_nms_per_rad{};
 };
 JointDynamics make_joint_dynamics(const sim::ArmConfig& config);
+
+// How the loop holds this arm where it has only torque: the `hold` controller's PD (30 N m/rad,
+// 1.5 N m s/rad: the default fallback's gains, stable on Baxter's springs) to the held pose,
+// plus, unless the robot adds its own gravity compensation to torque commands, the holding
+// torque at the measured pose (gravity, the assist spring, identified friction offsets),
+// clipped to the URDF's effort limits. Null without the simulator.
+std::unique_ptr<TorqueHold> make_gravity_hold(const sim::ArmConfig& config, bool robot_compensates_gravity);
 
 }  // namespace purkinje::app

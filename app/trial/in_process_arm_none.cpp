@@ -11,5 +11,6 @@ std::unique_ptr<InProcessArm> make_in_process_arm(const sim::ArmConfig&) {
 
 ForwardKinematics make_forward_kinematics(const sim::ArmConfig&) { return {}; }
 JointDynamics make_joint_dynamics(const sim::ArmConfig&) { return {}; }
+std::unique_ptr<TorqueHold> make_gravity_hold(const sim::ArmConfig&, bool) { return nullptr; }
 
 }  // namespace purkinje::app

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -6,6 +7,7 @@
 #include <stdexcept>
 
 #include "purkinje/sim/arm_model.hpp"
+#include "purkinje/sim/identified_chain.hpp"
 #include "purkinje/sim/simbody_arm.hpp"
 #include "purkinje/sim/urdf_chain.hpp"
 #include "purkinje/types/error.hpp"
@@ -81,6 +83,33 @@ class SimbodyInProcessArm final : public InProcessArm {
   std::uint64_t trials_begun_ = 0;
 };
 
+class GravityHold final : public TorqueHold {
+ public:
+  GravityHold(const sim::ArmConfig& config, bool with_gravity)
+      : model_(sim::load_arm_chain(config), config.s1_assist, sim::arm_friction(config)), with_gravity_(with_gravity) {
+    for (std::size_t j = 0; j < model_.dof(); ++j) limit_nm_[j] = model_.chain().joints[j].effort_nm;
+  }
+
+  void hold_torque_nm(const JointVector& hold_rad, const JointState* state, JointVector& torque_nm) noexcept override {
+    // ArmModel's holding torque is closed form and allocation-free (arm_model.hpp).
+    torque_nm = JointVector{};
+    if (with_gravity_) torque_nm = model_.holding_torque_nm(state != nullptr ? state->position_rad : hold_rad);
+    if (state != nullptr) {
+      for (std::size_t j = 0; j < model_.dof(); ++j)
+        torque_nm[j] += kKpNmPerRad * (hold_rad[j] - state->position_rad[j]) - kKdNmsPerRad * state->velocity_rad_s[j];
+    }
+    for (std::size_t j = 0; j < model_.dof(); ++j)
+      if (limit_nm_[j] > 0.0) torque_nm[j] = std::clamp(torque_nm[j], -limit_nm_[j], limit_nm_[j]);
+  }
+
+ private:
+  static constexpr double kKpNmPerRad = 30.0;
+  static constexpr double kKdNmsPerRad = 1.5;
+  sim::ArmModel model_;
+  bool with_gravity_;
+  JointVector limit_nm_{};
+};
+
 }  // namespace
 
 bool have_simulator() noexcept { return true; }
@@ -93,6 +122,10 @@ ForwardKinematics make_forward_kinematics(const sim::ArmConfig& config) {
   auto model = std::make_shared<const sim::ArmModel>(
       sim::load_urdf_chain(config.urdf_path, config.base_link, config.joints), config.s1_assist);
   return [model](const JointVector& q) { return model->end_effector_position_m(q); };
+}
+
+std::unique_ptr<TorqueHold> make_gravity_hold(const sim::ArmConfig& config, bool robot_compensates_gravity) {
+  return std::make_unique<GravityHold>(config, !robot_compensates_gravity);
 }
 
 JointDynamics make_joint_dynamics(const sim::ArmConfig& config) {

@@ -210,6 +210,70 @@ TEST(HoldFallback, IsRefusedOnTorqueOnlyHardware) {
   EXPECT_FALSE(loop.hold_fallback());
 }
 
+// A torque hold that says what it was asked: the held pose, and whether a measurement came.
+class EchoHold final : public TorqueHold {
+ public:
+  void hold_torque_nm(const JointVector& hold_rad, const JointState* state, JointVector& torque_nm) noexcept override {
+    torque_nm = hold_rad;  // 1 N m per rad of the held pose: the pose is readable off the torque
+    measured = state != nullptr;
+    ++calls;
+  }
+  int calls = 0;
+  bool measured = false;
+};
+
+TEST(HoldFallback, OnTorqueOnlyHardwareATorqueHoldTakesTheFaultAtTheMeasuredPose) {
+  auto hw = make_mock({CommandMode::kTorque});
+  hw.set_state(at(0.2, -0.4));
+  EchoHold hold;
+  test::Faulty nan(test::Faulty::Failure::kNan, 3);
+  ControlLoop loop(hw, {kRateHz, ClockMode::kLockstep});
+  loop.set_torque_hold(&hold);
+  EXPECT_TRUE(loop.can_hold());
+  ASSERT_TRUE(loop.set_hold_fallback(true));
+  ASSERT_TRUE(loop.set_controller(&nan));
+  const Status status = loop.run_ticks(6);
+  ASSERT_TRUE(status) << status.message;
+  EXPECT_EQ(loop.active_controller(), nullptr);
+  EXPECT_EQ(hw.last_command().mode, CommandMode::kTorque);
+  EXPECT_EQ(hw.last_command().torque_nm[0], 0.2);
+  EXPECT_EQ(hw.last_command().torque_nm[1], -0.4);
+  EXPECT_TRUE(hold.measured);  // closed loop: this tick's state given
+  EXPECT_EQ(hold.calls, 3);     // ticks 3, 4 and 5
+}
+
+TEST(StaleState, OnTorqueOnlyHardwareTheTorqueHoldIsAskedOpenLoopAtTheLastGoodPose) {
+  auto hw = make_mock({CommandMode::kTorque});
+  hw.set_state(at(0.3, 0.1));
+  EchoHold hold;
+  ConstantTorque a("a", 0.0);
+  ControlLoop loop(hw, {kRateHz, ClockMode::kLockstep});
+  loop.set_torque_hold(&hold);
+  ASSERT_TRUE(loop.set_controller(&a));
+  ASSERT_TRUE(loop.run_ticks(2));
+  hw.set_state(at(0.9, 0.9));  // what a stale HAL leaves is no measurement: not held to
+  hw.set_stale(true);
+  ASSERT_TRUE(loop.run_ticks(3));
+  EXPECT_EQ(hw.last_command().mode, CommandMode::kTorque);
+  EXPECT_EQ(hw.last_command().torque_nm[0], 0.3);
+  EXPECT_EQ(hw.last_command().torque_nm[1], 0.1);
+  EXPECT_FALSE(hold.measured);  // open loop: no state
+}
+
+TEST(HoldFallback, APositionArmIgnoresTheTorqueHold) {
+  auto hw = make_mock();
+  hw.set_state(at(0.2, -0.4));
+  EchoHold hold;
+  test::Faulty nan(test::Faulty::Failure::kNan, 1);
+  ControlLoop loop(hw, {kRateHz, ClockMode::kLockstep});
+  loop.set_torque_hold(&hold);
+  ASSERT_TRUE(loop.set_hold_fallback(true));
+  ASSERT_TRUE(loop.set_controller(&nan));
+  ASSERT_TRUE(loop.run_ticks(3));
+  EXPECT_EQ(hw.last_command().mode, CommandMode::kPosition);
+  EXPECT_EQ(hold.calls, 0);
+}
+
 // Torque-only: the hold is zero torque, reached and left through the rate limit, so
 // neither end of the stale episode makes the torque jump.
 TEST(StaleState, OnTorqueOnlyHardwareTheHoldIsZeroTorqueWithinTheRateBound) {

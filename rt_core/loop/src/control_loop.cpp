@@ -69,9 +69,13 @@ Status ControlLoop::set_fallback(Controller* fallback) noexcept {
   return Status::ok();
 }
 
+bool ControlLoop::can_hold() const noexcept {
+  return hardware_.supports(CommandMode::kPosition) || torque_hold_ != nullptr;
+}
+
 Status ControlLoop::set_hold_fallback(bool enabled) noexcept {
-  if (enabled && !hardware_.supports(CommandMode::kPosition))
-    return Status::error("hold fallback: the hardware offers no position mode to hold in");
+  if (enabled && !can_hold())
+    return Status::error("hold fallback: the hardware offers no position mode and no torque hold is set");
   hold_fallback_ = enabled;
   return Status::ok();
 }
@@ -103,16 +107,17 @@ Status ControlLoop::set_controller(Controller* controller) noexcept {
   return Status::ok();
 }
 
-void ControlLoop::hold_command(const JointVector& position_rad) noexcept {
+void ControlLoop::hold_command(const JointVector& position_rad, const JointState* state) noexcept {
   candidate_ = JointCommand{};  // nothing of a faulty command survives, not even in the unused fields
   candidate_.dof = hardware_.dof();
   if (hardware_.supports(CommandMode::kPosition)) {
     candidate_.mode = CommandMode::kPosition;
     candidate_.position_rad = position_rad;
-  } else {
-    candidate_.mode = CommandMode::kTorque;
-    candidate_.torque_nm.fill(0.0);
+    return;
   }
+  candidate_.mode = CommandMode::kTorque;
+  candidate_.torque_nm.fill(0.0);
+  if (torque_hold_ != nullptr) torque_hold_->hold_torque_nm(position_rad, state, candidate_.torque_nm);
 }
 
 void ControlLoop::record_event(SwitchKind kind, const char* from, const char* to, const char* detail) noexcept {
@@ -206,11 +211,11 @@ Status ControlLoop::compute_command(const JointState& state, const JointReferenc
     }
     hand_over(controller, kind, status.message, state);
     if (controller_ == nullptr) {
-      hold_command(hold_position_rad_);
+      hold_command(hold_position_rad_, &state);
       return hold_fallback_ ? Status::ok() : status;
     }
   }
-  hold_command(hold_position_rad_);
+  hold_command(hold_position_rad_, &state);
   return Status::ok();
 }
 
@@ -242,7 +247,7 @@ void ControlLoop::hold_while_stale(const char* why) noexcept {
   }
   ++stale_ticks_;
   if (have_state_) {
-    hold_command(last_good_position_rad_);
+    hold_command(last_good_position_rad_, nullptr);
   } else {
     // No position known to hold: send nothing and leave the robot to its own command timeout.
     candidate_ = JointCommand{};
@@ -287,7 +292,7 @@ Status ControlLoop::control_tick(const JointState& state) noexcept {
   }
   take_pending_switch(state);
   if (awaiting_resume_) {
-    hold_command(hold_position_rad_);
+    hold_command(hold_position_rad_, &state);
     return Status::ok();
   }
   return compute_command(state, reference);

@@ -18,6 +18,7 @@
 #include "purkinje/loop/command_guard.hpp"
 #include "purkinje/loop/switch_event.hpp"
 #include "purkinje/loop/tick_stats.hpp"
+#include "purkinje/loop/torque_hold.hpp"
 #include "purkinje/plugin_api/controller_interface.hpp"
 
 namespace purkinje {
@@ -102,14 +103,21 @@ class ControlLoop {
   // Off-RT, any time; `fallback` configured beforehand. It takes over in the very tick the
   // controller in charge returns an error, outputs NaN/Inf, a torque beyond its effort limit
   // or a mode the hardware lacks. Without one (or when it faults too) the loop writes its own
-  // hold (present position, else zero torque) in that tick and the run stops with the fault.
+  // hold (present position, else the torque hold) in that tick and the run stops with the fault.
   Status set_fallback(Controller* fallback) noexcept;
   Controller* fallback() const noexcept { return fallback_.load(std::memory_order_acquire); }
   // Off-RT, between runs. With no fallback controller (or when it faults too), the loop's own
   // hold takes over and the run goes on: POSITION at the measured pose of the faulting tick,
-  // the safest command a position-capable arm has. Fails when the HAL offers no position mode.
+  // the safest command a position-capable arm has, or on a torque-only arm the torque hold
+  // (set_torque_hold). Fails when the HAL offers no position mode and no torque hold is set.
   Status set_hold_fallback(bool enabled) noexcept;
   bool hold_fallback() const noexcept { return hold_fallback_; }
+  // Off-RT, between runs; `hold` outlives the loop's use of it, null removes it. On an arm
+  // without position mode every hold of the loop (fault, stale state, e-stop) commands this
+  // torque instead of zero torque. Ignored where the HAL offers position mode.
+  void set_torque_hold(TorqueHold* hold) noexcept { torque_hold_ = hold; }
+  // True when the loop can hold the arm up by itself: position mode, or a torque hold.
+  bool can_hold() const noexcept;
 
   // Off-RT, from one thread at a time, also while another thread runs the loop; `next`
   // configured beforehand. At the start of the next tick `next` is activated from the
@@ -140,8 +148,8 @@ class ControlLoop {
   // controller error, which it returns). A stop request is consumed by the run it ends.
   // A stale read is no error: the loop deactivates the controller in charge (it stays in
   // charge, suspended), records a kStaleState event and writes its hold every tick: position
-  // at the last good position when the HAL offers position mode, else zero torque (which on
-  // a torque-only arm lets gravity act: such a robot needs its own command-timeout hold),
+  // at the last good position when the HAL offers position mode, else the torque hold at it
+  // (set_torque_hold; without one zero torque, which lets gravity act),
   // and nothing at all (kNone) before any state arrived. Pending switches wait. The first
   // fresh read records kStateRestored; on a position-capable arm the loop then holds the
   // present pose (awaiting_resume()) until a switch or set_controller() says who goes on;
@@ -153,7 +161,7 @@ class ControlLoop {
   // Any thread, also a signal handler.
   void request_stop() noexcept { stop_.store(true, std::memory_order_relaxed); }
   // Any thread. Emergency stop: at the start of the next tick the controller in charge is
-  // deactivated and the loop writes its hold (present position, else zero torque) from then
+  // deactivated and the loop writes its hold (present position, else the torque hold) from then
   // on; switches, faults and set_controller no longer put any controller in charge.
   void request_estop() noexcept { estop_requested_.store(true, std::memory_order_release); }
   // Any thread. True once a tick has latched the e-stop.
@@ -185,7 +193,7 @@ class ControlLoop {
   void hand_over(Controller& failed, SwitchKind kind, const char* detail, const JointState& state) noexcept;
   void record_event(SwitchKind kind, const char* from, const char* to, const char* detail) noexcept;
   void publish_status() noexcept;
-  void hold_command(const JointVector& position_rad) noexcept;
+  void hold_command(const JointVector& position_rad, const JointState* state) noexcept;
   Status run_lockstep(std::uint64_t ticks) noexcept;
   Status run_wall_clock(std::uint64_t ticks) noexcept;
 
@@ -208,6 +216,7 @@ class ControlLoop {
   JointCommand command_;    // the command last written
   JointCommand candidate_;  // this tick's command until the guard passes it
   CommandGuard guard_;
+  TorqueHold* torque_hold_ = nullptr;
   std::atomic<Controller*> fallback_{nullptr};
   std::atomic<Controller*> pending_{nullptr};
   std::atomic<Controller*> in_charge_{nullptr};
