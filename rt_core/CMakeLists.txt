@@ -48,6 +48,9 @@ add_library(purkinje::loop ALIAS purkinje_loop)
 # waits on them.
 add_library(purkinje_services STATIC
   services/src/control_channel.cpp
+  services/src/control_client.cpp
+  services/src/control_socket.cpp
+  services/src/load_worker.cpp
   services/src/controller_manager.cpp
   services/src/plugin_loader.cpp
   services/src/rt_setup.cpp

@@ -30,8 +30,10 @@ add_executable(purkinje_rt_core_tests
   test_loop_faults.cpp
   test_estop.cpp
   test_load_while_running.cpp
+  test_control_channel_deadlines.cpp
 )
 target_link_libraries(purkinje_rt_core_tests PRIVATE purkinje::rt_core purkinje::hal_mock GTest::gtest_main)
+target_include_directories(purkinje_rt_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(purkinje_rt_core_tests PRIVATE ${plugin_dirs})
 add_dependencies(purkinje_rt_core_tests purkinje_controller_hold purkinje_controller_position ${bad_plugins})
 gtest_discover_tests(purkinje_rt_core_tests TEST_PREFIX "rt_core.")

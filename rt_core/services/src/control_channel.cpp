@@ -4,104 +4,41 @@
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
-#include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
-#include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <stdexcept>
 #include <thread>
 #include <utility>
+#include <vector>
 
+#include "control_socket.hpp"
+#include "load_worker.hpp"
 #include "purkinje/json/json_string.hpp"
 #include "purkinje/types/error.hpp"
 
 namespace purkinje {
 namespace {
 
-constexpr std::size_t kMaxLineBytes = 4096;
-constexpr int kPeerTimeoutS = 1;
-constexpr int kClientTimeoutS = 5;
-constexpr double kSwitchWaitS = 1.0;
+using control_socket::Clock;
+using control_socket::errno_text;
+using control_socket::kMaxLineBytes;
 
-std::string errno_text() { return std::strerror(errno); }
+constexpr double kLoopWaitS = 1.0;  // how long estop and switch wait for the loop's tick
+// Connections served at once; past it the oldest still sending its request makes room.
+constexpr std::size_t kMaxClients = 32;
+constexpr int kBacklog = 16;
 
-sockaddr_un socket_address(const std::string& path) {
-  sockaddr_un address{};
-  address.sun_family = AF_UNIX;
-  if (path.empty() || path.size() >= sizeof(address.sun_path))
-    throw ConfigError(path + ": control socket path: expected 1.." + std::to_string(sizeof(address.sun_path) - 1) +
-                             " characters, got " + std::to_string(path.size()) + " (use a shorter --out folder)");
-  std::memcpy(address.sun_path, path.c_str(), path.size() + 1);
-  return address;
+Clock::duration seconds(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
-
-void set_timeouts(int fd, int seconds) {
-  const timeval tv{seconds, 0};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv));
-  setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof(tv));
-}
-
-bool send_all(int fd, const std::string& text) {
-  std::size_t sent = 0;
-  while (sent < text.size()) {
-    const ssize_t n = ::send(fd, text.data() + sent, text.size() - sent, MSG_NOSIGNAL);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    sent += static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-// Up to the first newline (not included); false on EOF before any byte, timeout or overflow.
-bool read_line(int fd, std::string& line) {
-  line.clear();
-  char buffer[512];
-  while (line.size() <= kMaxLineBytes) {
-    const ssize_t n = ::recv(fd, buffer, sizeof(buffer), 0);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) return false;
-    if (n == 0) return !line.empty();
-    line.append(buffer, static_cast<std::size_t>(n));
-    if (const auto end = line.find('\n'); end != std::string::npos) {
-      line.resize(end);
-      return true;
-    }
-  }
-  return false;
-}
-
 
 std::string json_number(double x) {
   char text[32];
   std::snprintf(text, sizeof(text), "%.6g", x);
   return text;
-}
-
-bool wait_estop_latched(const ControlLoop& loop, double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (!loop.estopped()) {
-    if (std::chrono::steady_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  return true;
-}
-
-// Why the server on `fd` is not the one a client may trust ("" when it is): another uid than
-// ours or root's, or another process than `server_pid` (when > 0).
-std::string other_server(int fd, long server_pid) {
-  ucred peer{};
-  socklen_t size = sizeof(peer);
-  if (::getsockopt(fd, SOL_SOCKET, SO_PEERCRED, &peer, &size) != 0) return "cannot read the server's credentials: " + errno_text();
-  if (peer.uid != ::geteuid() && peer.uid != 0)
-    return "served by uid " + std::to_string(peer.uid) + ", expected " + std::to_string(::geteuid()) +
-           " (yours) or root: not trusting it";
-  if (server_pid > 0 && peer.pid != server_pid)
-    return "served by pid " + std::to_string(peer.pid) + ", expected pid " + std::to_string(server_pid) +
-           " (the run's): not trusting it";
-  return "";
 }
 
 std::string error_reply(const std::string& what) { return "{\"ok\":false,\"error\":" + json_string(what) + "}"; }
@@ -133,11 +70,264 @@ std::string status_reply(const ControllerManager::Snapshot& s) {
   return out + "]}";
 }
 
+std::string seconds_text(double s) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g s", s);
+  return text;
+}
+
+bool peer_is_trusted(int fd) {
+  ucred peer{};
+  socklen_t size = sizeof(peer);
+  return ::getsockopt(fd, SOL_SOCKET, SO_PEERCRED, &peer, &size) == 0 && (peer.uid == ::geteuid() || peer.uid == 0);
+}
+
+// A reply is one short line into an empty socket buffer: it never waits for the client.
+void reply_and_close(int fd, const std::string& reply) {
+  const std::string line = reply + "\n";
+  (void)::send(fd, line.data(), line.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+  ::close(fd);
+}
+
 }  // namespace
 
-ControlChannel::ControlChannel(ControllerManager& manager, std::string socket_path, ControlLoop* estop_loop)
-    : manager_(manager), estop_loop_(estop_loop), socket_path_(std::move(socket_path)) {
-  const sockaddr_un address = socket_address(socket_path_);
+class ControlChannel::Server {
+ public:
+  Server(ControllerManager& manager, ControlLoop* estop_loop, ControlDeadlines deadlines, int listen_fd)
+      : manager_(manager), estop_loop_(estop_loop), deadlines_(deadlines), listen_fd_(listen_fd),
+        worker_(std::make_unique<LoadWorker>(manager, [this] { wake(); })) {
+    if (::pipe2(wake_fd_, O_CLOEXEC | O_NONBLOCK) != 0) {
+      const std::string why = errno_text();
+      ::close(listen_fd_);
+      throw ResourceError("control channel: cannot make its wake-up pipe: " + why);
+    }
+    thread_ = std::thread([this] { serve(); });
+  }
+  ~Server() {
+    stopping_.store(true);
+    wake();
+    thread_.join();
+    worker_.reset();  // before the pipe it wakes this thread through is closed
+    for (const Client& c : clients_) ::close(c.fd);
+    ::close(listen_fd_);
+    ::close(wake_fd_[0]);
+    ::close(wake_fd_[1]);
+  }
+
+  std::atomic<std::uint64_t> refused{0};
+
+ private:
+  // What a connection waits for: its request line, the loop's tick, or its load.
+  enum class Wait { kRequest, kEstop, kSwitch, kLoad };
+  struct Client {
+    int fd = -1;
+    Clock::time_point request_by, reply_by, loop_by;
+    Wait wait = Wait::kRequest;
+    std::string in;
+    std::string argument;
+    std::shared_ptr<LoadWorker::Job> job;
+  };
+
+  void wake() {
+    const char byte = 0;
+    (void)::write(wake_fd_[1], &byte, 1);  // a full pipe is a wake-up already pending
+  }
+  void serve();
+  void accept_all(Clock::time_point now);
+  void make_room();
+  void read_from(Client& c, Clock::time_point now);
+  // False when `c` is finished (replied and closed).
+  bool dispatch(Client& c, Clock::time_point now);
+  bool check_wait(Client& c, Clock::time_point now);
+  std::string switch_outcome(const std::string& name);
+  int poll_timeout_ms(Clock::time_point now) const;
+  // Always false: `c` is done.
+  bool finish(Client& c, const std::string& reply) {
+    reply_and_close(c.fd, reply);
+    c.fd = -1;
+    return false;
+  }
+
+  ControllerManager& manager_;
+  ControlLoop* estop_loop_;
+  ControlDeadlines deadlines_;
+  int listen_fd_;
+  int wake_fd_[2] = {-1, -1};
+  std::atomic<bool> stopping_{false};
+  std::vector<Client> clients_;
+  std::unique_ptr<LoadWorker> worker_;
+  std::thread thread_;
+};
+
+void ControlChannel::Server::serve() {
+  std::vector<pollfd> fds;
+  for (;;) {
+    fds.assign({{listen_fd_, POLLIN, 0}, {wake_fd_[0], POLLIN, 0}});
+    // Only a client still sending is watched (a hung-up one waiting for its reply would wake it for nothing).
+    for (const Client& c : clients_) fds.push_back({c.wait == Wait::kRequest ? c.fd : -1, POLLIN, 0});
+    if (::poll(fds.data(), fds.size(), poll_timeout_ms(Clock::now())) < 0 && errno != EINTR) return;
+    if (stopping_.load()) return;
+    char drain[64];
+    while (::read(wake_fd_[0], drain, sizeof(drain)) > 0) {
+    }
+    const Clock::time_point now = Clock::now();
+    // Requests already in first: an estop among them latches before anything else is done.
+    for (std::size_t i = 0; i < clients_.size(); ++i)
+      if (fds[i + 2].revents != 0) read_from(clients_[i], now);
+    for (Client& c : clients_)
+      if (c.fd >= 0) check_wait(c, now);
+    std::erase_if(clients_, [](const Client& c) { return c.fd < 0; });
+    if ((fds[0].revents & POLLIN) != 0) accept_all(now);
+  }
+}
+
+void ControlChannel::Server::accept_all(Clock::time_point now) {
+  for (int fd; (fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK)) >= 0;) {
+    if (!peer_is_trusted(fd)) {
+      refused.fetch_add(1);
+      reply_and_close(fd, error_reply("permission denied: the control socket serves its owner only"));
+      continue;
+    }
+    if (clients_.size() >= kMaxClients) make_room();
+    if (clients_.size() >= kMaxClients) {
+      reply_and_close(fd, error_reply("busy: " + std::to_string(kMaxClients) + " requests under way, try again"));
+      continue;
+    }
+    Client c;
+    c.fd = fd;
+    c.request_by = now + seconds(deadlines_.request_s);
+    c.reply_by = now + seconds(deadlines_.reply_s);
+    clients_.push_back(std::move(c));
+    read_from(clients_.back(), now);  // a client's line is usually there with its connection
+    if (clients_.back().fd < 0) clients_.pop_back();
+  }
+}
+
+// A client still sending when the table is full gives way: whoever holds connections open
+// cannot keep the next one, an estop perhaps, out.
+void ControlChannel::Server::make_room() {
+  const auto oldest = std::find_if(clients_.begin(), clients_.end(), [](const Client& c) { return c.wait == Wait::kRequest; });
+  if (oldest == clients_.end()) return;
+  reply_and_close(oldest->fd, error_reply("dropped: too many connections, and this one had not sent its request"));
+  clients_.erase(oldest);
+}
+
+void ControlChannel::Server::read_from(Client& c, Clock::time_point now) {
+  if (c.fd < 0 || c.wait != Wait::kRequest) return;
+  char buffer[512];
+  for (;;) {
+    const ssize_t n = ::recv(c.fd, buffer, sizeof(buffer), 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return;
+    if (n <= 0) {  // the client closed: a last line without its newline still counts
+      if (n == 0 && !c.in.empty() && dispatch(c, now)) return;
+      if (c.fd >= 0) ::close(c.fd);
+      c.fd = -1;
+      return;
+    }
+    c.in.append(buffer, static_cast<std::size_t>(n));
+    if (const auto end = c.in.find('\n'); end != std::string::npos) {
+      c.in.resize(end);
+      dispatch(c, now);
+      return;
+    }
+    if (c.in.size() > kMaxLineBytes) {
+      finish(c, error_reply("request longer than " + std::to_string(kMaxLineBytes) + " bytes: dropped"));
+      return;
+    }
+  }
+}
+
+bool ControlChannel::Server::dispatch(Client& c, Clock::time_point now) {
+  std::string text = std::move(c.in);
+  while (!text.empty() && (text.back() == '\r' || text.back() == ' ')) text.pop_back();
+  const auto space = text.find(' ');
+  const std::string verb = text.substr(0, space);
+  c.argument = space == std::string::npos ? "" : text.substr(space + 1);
+  c.loop_by = std::min(now + seconds(kLoopWaitS), c.reply_by);
+  try {
+    if (verb == "estop" && c.argument.empty()) {
+      if (estop_loop_ == nullptr) return finish(c, error_reply("estop: this channel has no loop to stop"));
+      estop_loop_->request_estop();  // the loop's next tick latches it
+      c.wait = Wait::kEstop;
+      return check_wait(c, now);
+    }
+    if (verb == "status" && c.argument.empty()) return finish(c, status_reply(manager_.snapshot()));
+    if (verb == "stop" && c.argument.empty()) {
+      manager_.request_stop();
+      return finish(c, "{\"ok\":true,\"stopping\":true}");
+    }
+    if (verb == "switch" && !c.argument.empty()) {
+      manager_.switch_to(c.argument);
+      c.wait = Wait::kSwitch;
+      return check_wait(c, now);
+    }
+    if (verb == "load" && !c.argument.empty()) {
+      c.job = worker_->submit(c.argument, c.reply_by);
+      c.wait = Wait::kLoad;
+      return true;
+    }
+  } catch (const std::exception& e) {
+    return finish(c, error_reply(e.what()));
+  }
+  return finish(c, error_reply("unknown request '" + text + "': expected status, stop, estop, switch NAME or load PATH"));
+}
+
+bool ControlChannel::Server::check_wait(Client& c, Clock::time_point now) {
+  switch (c.wait) {
+    case Wait::kRequest:
+      if (now < c.request_by) return true;
+      return finish(c, error_reply("request not complete within " + seconds_text(deadlines_.request_s) + ": dropped, not applied"));
+    case Wait::kEstop:
+      if (estop_loop_->estopped())
+        return finish(c, "{\"ok\":true,\"estop\":\"latched\",\"tick\":" + std::to_string(estop_loop_->estop_tick()) + "}");
+      if (now < c.loop_by) return true;
+      return finish(c, "{\"ok\":true,\"estop\":\"pending\"}");  // the loop is between runs: its next tick latches it
+    case Wait::kSwitch:
+      if (manager_.switch_pending() && now < c.loop_by) return true;
+      return finish(c, switch_outcome(c.argument));
+    case Wait::kLoad:
+      switch (worker_->outcome(*c.job, now)) {
+        case LoadWorker::Outcome::kPending:
+          return true;
+        case LoadWorker::Outcome::kDone:
+          return finish(c, c.job->error.empty() ? "{\"ok\":true,\"loaded\":" + json_string(c.job->loaded) + "}"
+                                                : error_reply(c.job->error));
+        case LoadWorker::Outcome::kTimedOut:
+          return finish(c, "{\"ok\":false,\"timed_out\":true,\"error\":" +
+                               json_string("load " + c.argument + ": timed out after " + seconds_text(deadlines_.reply_s) +
+                                           ", not applied") + "}");
+      }
+  }
+  return false;
+}
+
+std::string ControlChannel::Server::switch_outcome(const std::string& name) {
+  if (manager_.switch_pending()) return "{\"ok\":true,\"pending\":" + json_string(name) + "}";  // the loop is between runs
+  const ControllerManager::Snapshot s = manager_.snapshot();
+  if (s.active == name) return "{\"ok\":true,\"active\":" + json_string(name) + "}";
+  for (auto e = s.events.rbegin(); e != s.events.rend(); ++e)
+    if (e->kind == SwitchKind::kActivateFailed && name == e->to)
+      return error_reply("switch " + name + ": refused to activate: " + e->detail);
+  return error_reply("switch " + name + ": did not take over (active: " + s.active + ")");
+}
+
+// Until the nearest deadline; 1 ms while a client waits for the loop's tick (the loop does
+// not signal, and a tick is 2 ms).
+int ControlChannel::Server::poll_timeout_ms(Clock::time_point now) const {
+  Clock::time_point next = Clock::time_point::max();
+  for (const Client& c : clients_) {
+    if (c.wait == Wait::kEstop || c.wait == Wait::kSwitch) return 1;
+    next = std::min(next, c.wait == Wait::kRequest ? c.request_by : c.reply_by);
+  }
+  if (next == Clock::time_point::max()) return -1;
+  return static_cast<int>(std::clamp<long long>(std::chrono::ceil<std::chrono::milliseconds>(next - now).count(), 0, 60'000));
+}
+
+ControlChannel::ControlChannel(ControllerManager& manager, std::string socket_path, ControlLoop* estop_loop,
+                               ControlDeadlines deadlines)
+    : socket_path_(std::move(socket_path)) {
+  control_socket::address_of(socket_path_);
   struct stat st {};
   if (::lstat(socket_path_.c_str(), &st) == 0) {
     if (!S_ISSOCK(st.st_mode)) throw ResourceError(socket_path_ + ": exists and is not a socket; not replacing it");
@@ -150,119 +340,14 @@ ControlChannel::ControlChannel(ControllerManager& manager, std::string socket_pa
     if (live) throw ResourceError(socket_path_ + ": another run is serving this control socket");
     ::unlink(socket_path_.c_str());
   }
-
-  listen_fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (listen_fd_ < 0) throw ResourceError(socket_path_ + ": cannot make a socket: " + errno_text());
-  // Connecting needs write permission on the file, so with the usual umask nobody else can
-  // connect even before the chmod; SO_PEERCRED catches the rest.
-  if (::bind(listen_fd_, reinterpret_cast<const sockaddr*>(&address), sizeof(address)) != 0 ||
-      ::chmod(socket_path_.c_str(), S_IRUSR | S_IWUSR) != 0 || ::listen(listen_fd_, 8) != 0 ||
-      ::pipe2(wake_fd_, O_CLOEXEC | O_NONBLOCK) != 0) {
-    const std::string why = errno_text();
-    ::close(listen_fd_);
-    ::unlink(socket_path_.c_str());
-    throw ResourceError(socket_path_ + ": cannot serve the control socket: " + why);
-  }
-  thread_ = std::thread([this] { serve(); });
+  server_ = std::make_unique<Server>(manager, estop_loop, deadlines, control_socket::listen_private(socket_path_, kBacklog));
 }
 
 ControlChannel::~ControlChannel() {
-  const char byte = 0;
-  if (::write(wake_fd_[1], &byte, 1) < 0) {
-  }  // the pipe is empty and non-blocking: this cannot fail in practice
-  thread_.join();
-  ::close(listen_fd_);
-  ::close(wake_fd_[0]);
-  ::close(wake_fd_[1]);
+  server_.reset();
   ::unlink(socket_path_.c_str());
 }
 
-void ControlChannel::serve() {
-  pollfd fds[2] = {{listen_fd_, POLLIN, 0}, {wake_fd_[0], POLLIN, 0}};
-  for (;;) {
-    if (::poll(fds, 2, -1) < 0) {
-      if (errno == EINTR) continue;
-      return;
-    }
-    if (fds[1].revents != 0) return;
-    if ((fds[0].revents & POLLIN) == 0) continue;
-    const int client = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
-    if (client < 0) continue;
-    serve_one(client);
-    ::close(client);
-  }
-}
-
-void ControlChannel::serve_one(int client_fd) {
-  set_timeouts(client_fd, kPeerTimeoutS);
-  ucred peer{};
-  socklen_t size = sizeof(peer);
-  if (::getsockopt(client_fd, SOL_SOCKET, SO_PEERCRED, &peer, &size) != 0 ||
-      (peer.uid != ::geteuid() && peer.uid != 0)) {
-    refused_.fetch_add(1);
-    send_all(client_fd, error_reply("permission denied: the control socket serves its owner only") + "\n");
-    return;
-  }
-  std::string line;
-  if (!read_line(client_fd, line)) return;
-  send_all(client_fd, handle(line) + "\n");
-}
-
-std::string ControlChannel::handle(const std::string& line) {
-  std::string text = line;
-  while (!text.empty() && (text.back() == '\r' || text.back() == ' ')) text.pop_back();
-  const auto space = text.find(' ');
-  const std::string verb = text.substr(0, space);
-  const std::string argument = space == std::string::npos ? "" : text.substr(space + 1);
-  try {
-    if (verb == "status" && argument.empty()) return status_reply(manager_.snapshot());
-    if (verb == "switch" && !argument.empty()) {
-      manager_.switch_to(argument);
-      if (!manager_.wait_switch_done(kSwitchWaitS))
-        return "{\"ok\":true,\"pending\":" + json_string(argument) + "}";  // the loop is between runs
-      const ControllerManager::Snapshot s = manager_.snapshot();
-      if (s.active == argument) return "{\"ok\":true,\"active\":" + json_string(argument) + "}";
-      for (auto e = s.events.rbegin(); e != s.events.rend(); ++e)
-        if (e->kind == SwitchKind::kActivateFailed && argument == e->to)
-          return error_reply("switch " + argument + ": refused to activate: " + e->detail);
-      return error_reply("switch " + argument + ": did not take over (active: " + s.active + ")");
-    }
-    if (verb == "load" && !argument.empty()) return "{\"ok\":true,\"loaded\":" + json_string(manager_.load(argument)) + "}";
-    if (verb == "estop" && argument.empty()) {
-      if (estop_loop_ == nullptr) return error_reply("estop: this channel has no loop to stop");
-      estop_loop_->request_estop();
-      if (!wait_estop_latched(*estop_loop_, kSwitchWaitS))
-        return "{\"ok\":true,\"estop\":\"pending\"}";  // the loop is between runs: its next tick latches it
-      return "{\"ok\":true,\"estop\":\"latched\",\"tick\":" + std::to_string(estop_loop_->estop_tick()) + "}";
-    }
-    if (verb == "stop" && argument.empty()) {
-      manager_.request_stop();
-      return "{\"ok\":true,\"stopping\":true}";
-    }
-  } catch (const std::exception& e) {
-    return error_reply(e.what());
-  }
-  return error_reply("unknown request '" + text + "': expected status, stop, estop, switch NAME or load PATH");
-}
-
-std::string control_request(const std::string& socket_path, const std::string& line, long server_pid) {
-  const sockaddr_un address = socket_address(socket_path);
-  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (fd < 0) throw ResourceError(socket_path + ": cannot make a socket: " + errno_text());
-  set_timeouts(fd, kClientTimeoutS);
-  std::string reply;
-  std::string failure;
-  if (::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof(address)) != 0)
-    failure = "cannot connect (is the run still going?): " + errno_text();
-  else if (const std::string other = other_server(fd, server_pid); !other.empty())
-    failure = other;
-  else if (!send_all(fd, line + "\n"))
-    failure = "cannot send the request: " + errno_text();
-  else if (!read_line(fd, reply))
-    failure = "no reply";
-  ::close(fd);
-  if (!failure.empty()) throw ResourceError(socket_path + ": " + failure);
-  return reply;
-}
+std::uint64_t ControlChannel::refused_peers() const noexcept { return server_->refused.load(); }
 
 }  // namespace purkinje

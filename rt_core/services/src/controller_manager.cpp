@@ -35,7 +35,9 @@ void ControllerManager::set_loader(Loader loader) {
   loader_ = std::move(loader);
 }
 
-std::string ControllerManager::load(const std::string& path) {
+std::string ControllerManager::load(const std::string& path) { return load_if(path, [] { return true; }); }
+
+std::string ControllerManager::load_if(const std::string& path, const std::function<bool()>& commit) {
   Loader loader;
   {
     const std::lock_guard lock(mutex_);
@@ -43,7 +45,8 @@ std::string ControllerManager::load(const std::string& path) {
   }
   if (!loader) throw SwitchError("load " + path + ": this run takes no plugins while it runs");
   // Outside the lock: a status request need not wait for dlopen and configure.
-  return add(loader(path));
+  LoadedController loaded = loader(path);
+  return commit() ? add(std::move(loaded)) : std::string();
 }
 
 const ControllerManager::Entry* ControllerManager::find_locked(const std::string& name) const {

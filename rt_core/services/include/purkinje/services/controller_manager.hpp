@@ -45,12 +45,17 @@ class ControllerManager {
   // Loads PATH through the loader and registers it; returns its name. Throws what the
   // loader throws, or SwitchError when no loader was set.
   std::string load(const std::string& path);
+  // The same, but registered only if `commit()` (called once the loader returned) says so;
+  // otherwise the controller is unloaded and "" returned: a request whose client was told it
+  // timed out must not take effect afterwards.
+  std::string load_if(const std::string& path, const std::function<bool()>& commit);
 
   // Throws SwitchError naming an unknown controller, or with the
   // loop's reason when it refuses. The switch happens at the loop's next tick.
   void switch_to(const std::string& name);
   // Waits up to `timeout_s` for the loop to act on the last request; false if it has not.
   bool wait_switch_done(double timeout_s) const;
+  bool switch_pending() const noexcept { return loop_.switch_pending(); }
   void set_fallback(const std::string& name);
   void request_stop();
   bool stop_requested() const;
