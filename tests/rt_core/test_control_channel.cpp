@@ -1,6 +1,7 @@
 // The control channel over a real Unix socket in a temp folder, a loop running meanwhile.
 #include <gtest/gtest.h>
 
+#include <sys/inotify.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -14,6 +15,7 @@
 #include <memory>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "purkinje/hal/mock_hardware.hpp"
 #include "purkinje/services/control_channel.hpp"
@@ -112,6 +114,31 @@ TEST_F(ControlChannelTest, TheSocketIsReadableByItsOwnerOnlyAndRemovedAfter) {
     EXPECT_EQ(st.st_uid, ::geteuid());
   }
   EXPECT_FALSE(fs::exists(socket_));
+}
+
+// Bound, then chmod'ed, a socket is open to others in between (under the usual umask 0022
+// anyone may connect to a 0755 socket). Staged in a 0700 folder instead, it arrives under its
+// name by a rename, already 0600: never created there, never changed there. Under umask 0 the
+// difference would be widest; the events tell it whatever the umask.
+TEST_F(ControlChannelTest, TheSocketArrivesUnderItsNameAlreadyPrivate) {
+  const int watch = ::inotify_init1(IN_CLOEXEC | IN_NONBLOCK);
+  ASSERT_GE(watch, 0);
+  ASSERT_GE(::inotify_add_watch(watch, dir_.c_str(), IN_CREATE | IN_MOVED_TO | IN_ATTRIB), 0);
+  const mode_t umask_before = ::umask(0);
+  { ControlChannel channel(manager_, socket_); }
+  ::umask(umask_before);
+  std::vector<std::string> events;  // on control.sock, in order
+  alignas(inotify_event) char buffer[4096];
+  for (ssize_t n; (n = ::read(watch, buffer, sizeof(buffer))) > 0;)
+    for (ssize_t at = 0; at < n;) {
+      const auto* e = reinterpret_cast<const inotify_event*>(buffer + at);
+      if (e->len > 0 && std::string(e->name) == kControlSocketName)
+        events.push_back((e->mask & IN_CREATE) != 0 ? "create" : (e->mask & IN_MOVED_TO) != 0 ? "moved_to" : "attrib");
+      at += static_cast<ssize_t>(sizeof(inotify_event) + e->len);
+    }
+  ::close(watch);
+  EXPECT_EQ(events, std::vector<std::string>{"moved_to"});
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 0);  // the staging folder is gone
 }
 
 TEST_F(ControlChannelTest, ErrorsAreOneJsonLineNamingTheProblem) {

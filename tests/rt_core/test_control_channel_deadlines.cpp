@@ -12,9 +12,11 @@
 #include <condition_variable>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "purkinje/hal/mock_hardware.hpp"
 #include "purkinje/loop/control_loop.hpp"
@@ -256,6 +258,26 @@ TEST_F(ChannelDeadlines, ALoadWhoseReplyTimedOutIsNeverApplied) {
   EXPECT_EQ(loader_.calls.load(), 2);             // the queued one was never started
   const std::string status = control_request(socket_, "status");
   EXPECT_TRUE(contains(status, "\"loaded\":[\"a\",\"hold\"]")) << status;
+}
+
+TEST_F(ChannelDeadlines, ConnectionsHeldOpenInNumbersDoNotKeepAnEstopOut) {
+  ControlChannel channel(manager_, socket_, &loop_);
+  start_loop();
+  // More silent connections than the channel serves at once (32): the oldest make room.
+  std::vector<std::unique_ptr<Trickler>> silent;
+  for (int i = 0; i < 40; ++i) {
+    silent.push_back(std::make_unique<Trickler>(socket_, "", 0ms));
+    ASSERT_TRUE(silent.back()->connected());
+  }
+  EXPECT_LE(estop_latency_ticks(), kEstopBoundTicks);
+  const std::string dropped = silent.front()->reply();
+  EXPECT_TRUE(contains(dropped, "dropped: too many connections, and this one had not sent its request")) << dropped;
+}
+
+TEST_F(ChannelDeadlines, AnOverlongRequestIsRefusedWithItsLimit) {
+  ControlChannel channel(manager_, socket_, &loop_);
+  const std::string reply = request_or_error(socket_, "switch " + std::string(5000, 'x'));
+  EXPECT_EQ(reply, "{\"ok\":false,\"error\":\"request longer than 4096 bytes: dropped\"}");
 }
 
 }  // namespace
