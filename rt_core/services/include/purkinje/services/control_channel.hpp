@@ -54,9 +54,8 @@ class ControlChannel {
   const std::string& socket_path() const noexcept { return socket_path_; }
   std::uint64_t refused_peers() const noexcept;
 
-  class Server;  // the serving thread's state (control_channel.cpp)
-
  private:
+  class Server;  // the serving thread and its clients (control_channel.cpp)
   std::string socket_path_;
   std::unique_ptr<Server> server_;
 };
