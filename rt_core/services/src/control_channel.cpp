@@ -340,7 +340,13 @@ ControlChannel::ControlChannel(ControllerManager& manager, std::string socket_pa
     if (live) throw ResourceError(socket_path_ + ": another run is serving this control socket");
     ::unlink(socket_path_.c_str());
   }
-  server_ = std::make_unique<Server>(manager, estop_loop, deadlines, control_socket::listen_private(socket_path_, kBacklog));
+  const int listen_fd = control_socket::listen_private(socket_path_, kBacklog);
+  try {
+    server_ = std::make_unique<Server>(manager, estop_loop, deadlines, listen_fd);
+  } catch (...) {
+    ::unlink(socket_path_.c_str());
+    throw;
+  }
 }
 
 ControlChannel::~ControlChannel() {
