@@ -135,9 +135,13 @@ void all_telemetry(Stage& s) {
   for (std::uint64_t k = 0; k < s.trials; ++k) s.telemetry_trials.push_back(k);
 }
 
+// What a controller runs beside its probes: nothing, its contacts, or its contacts and its own MAE
+// stages on the circle (and the eight).
+enum class Beside { kNothing, kContact, kContactAndCircle, kContactAndMae };
+
 // The controller's probe, contact and MAE stages; `arm` non-empty: the stage's arm.yaml.
 void add_controller_stages(Context& c, ComplianceController& k, const Params& extra, const std::string& arm,
-                           const std::string& weights_from, bool contact_and_mae) {
+                           const std::string& weights_from, Beside beside) {
   const auto add = [&](const TaskConfig& t, const std::string& name, std::uint64_t trials, StageFiles files) {
     if (!arm.empty()) files.arm_file = (fs::path(c.builder.dir_of(name)) / "arm.yaml").string();
     c.builder.add(t, name, k.controller, trials, files, extra, weights_from, false, "compliance");
@@ -167,12 +171,14 @@ void add_controller_stages(Context& c, ComplianceController& k, const Params& ex
     all_telemetry(*s);
     k.hold.push_back(name);
   }
-  if (!contact_and_mae) return;
+  if (beside == Beside::kNothing) return;
   k.contact = k.key + "-contact";
   add(c.circle, k.contact, c.out.contact.guide + 1, contact_files(c.path, c.out.contact, trial_s));
-  if (k.controller == "cerebellar") return;  // its MAE stages are the learning ones
-  k.circle = k.key + "-circle", k.eight = k.key + "-eight";
+  if (beside == Beside::kContact) return;
+  k.circle = k.key + "-circle";
   add(c.circle, k.circle, c.mae_trials, {});
+  if (beside == Beside::kContactAndCircle) return;
+  k.eight = k.key + "-eight";
   add(c.eight, k.eight, c.mae_trials, {});
 }
 
@@ -193,30 +199,61 @@ void add_position_controllers(Context& c, bool quick, const std::vector<JointPla
     k.gain_scale = s;
     for (std::size_t j = 0; j < plants.size(); ++j)
       k.gains.push_back(design_position_gains(plants[j], s * sim::default_position_gains(plants[j].joint).p));
-    add_controller_stages(c, k, {}, position_arm_yaml(c.circle, k.gains, s), "", true);
+    add_controller_stages(c, k, {}, position_arm_yaml(c.circle, k.gains, s), "", Beside::kContactAndMae);
     c.out.controllers.push_back(std::move(k));
   }
 }
 
-// The cerebellum learns the circle and the eight (the paper's 500 trials); its probes run on
-// frozen weights (`learning: false`), before learning and after the circle's.
-void add_cerebellar_controllers(Context& c, bool quick) {
+// The payload and the band of the unstructured sequence, one after the other for as many trials
+// as there (a tenth in --quick), on the circle from its learnt weights.
+StageFiles load_files(const TaskPath& path, bool quick, std::uint64_t& trials) {
+  StageFiles files;
+  trials = 0;
+  for (const SequenceStep& s : unstructured_steps(path)) {
+    const std::string name = s.name;
+    if (name != "payload 0.5 kg attached" && name != "elastic band attached") continue;
+    const std::uint64_t n = quick ? std::max<std::uint64_t>(1, s.trials / 10) : s.trials;
+    files.perturbations.emplace_back(Phase{s.name, trials, trials + n, s.yaml}, s.yaml);
+    trials += n;
+  }
+  return files;
+}
+
+// The cerebellum learns the circle and the eight (the paper's 500 trials), then the payload and
+// the band on the circle; its probes run on frozen weights (`learning: false`): before learning,
+// after the circle's, after the loads'. The loads' MAE: frozen, on the bare circle, as the PID's.
+void add_cerebellar_controllers(Context& c, bool quick, const CerebellarLearning& reuse) {
   const std::uint64_t n_learn = quick ? 8 : 500;
-  c.builder.add(c.circle, "learn-circle-cerebellar", "cerebellar", n_learn, StageFiles{}, Params{}, "", false, "compliance");
-  c.builder.add(c.eight, "learn-eight-cerebellar", "cerebellar", n_learn, StageFiles{}, Params{}, "", false, "compliance");
+  std::string circle = reuse.circle, eight = reuse.eight;
+  if (circle.empty()) {
+    circle = "learn-circle-cerebellar";
+    c.builder.add(c.circle, circle, "cerebellar", n_learn, StageFiles{}, Params{}, "", false, "compliance");
+  }
+  if (eight.empty()) {
+    eight = "learn-eight-cerebellar";
+    c.builder.add(c.eight, eight, "cerebellar", n_learn, StageFiles{}, Params{}, "", false, "compliance");
+  }
+  std::uint64_t n_loads = 0;
+  StageFiles loads = load_files(c.path, quick, n_loads);
+  c.builder.add(c.circle, "learn-loads-cerebellar", "cerebellar", n_loads, std::move(loads), Params{}, circle, false,
+                "compliance");
   const Params frozen = {{"learning", "false"}};
   ComplianceController naive = named("cerebellar-naive", "cerebellar before learning", "cerebellar");
-  add_controller_stages(c, naive, frozen, "", "", false);
+  add_controller_stages(c, naive, frozen, "", "", Beside::kNothing);
   c.out.controllers.push_back(std::move(naive));
   ComplianceController learnt = named("cerebellar-learnt", "cerebellar after learning", "cerebellar");
-  add_controller_stages(c, learnt, frozen, "", "learn-circle-cerebellar", true);
-  learnt.circle = "learn-circle-cerebellar", learnt.eight = "learn-eight-cerebellar";
+  add_controller_stages(c, learnt, frozen, "", circle, Beside::kContact);
+  learnt.circle = circle, learnt.eight = eight;
   c.out.controllers.push_back(std::move(learnt));
+  ComplianceController loaded = named("cerebellar-loads", "cerebellar after payload and band", "cerebellar");
+  add_controller_stages(c, loaded, frozen, "", "learn-loads-cerebellar", Beside::kContactAndCircle);
+  c.out.controllers.push_back(std::move(loaded));
 }
 
 }  // namespace
 
-CompliancePlan make_compliance_plan(const std::string& config_dir, const std::string& out_dir, bool quick) {
+CompliancePlan make_compliance_plan(const std::string& config_dir, const std::string& out_dir, bool quick,
+                                    const CerebellarLearning& reuse) {
   CompliancePlan out;
   out.plan.quick = quick;
   const fs::path tasks = fs::path(config_dir) / "tasks";
@@ -230,10 +267,10 @@ CompliancePlan make_compliance_plan(const std::string& config_dir, const std::st
   out.obstacle_at_s = path.fastest_time_s(kObstacleLeadS, trial_s - kObstacleAfterS);
   PlanBuilder builder(out.plan, out_dir, quick);
   Context c{builder, out, circle, eight, path, quick ? 3u : 10u};
-  add_cerebellar_controllers(c, quick);  // the longest stages first
+  add_cerebellar_controllers(c, quick, reuse);  // the longest stages first
   add_position_controllers(c, quick, joint_plants(circle, eight));
   ComplianceController factory = named("factory", "factory", "factory");
-  add_controller_stages(c, factory, {}, "", "", true);
+  add_controller_stages(c, factory, {}, "", "", Beside::kContactAndMae);
   out.controllers.push_back(std::move(factory));
   return out;
 }

@@ -1,5 +1,6 @@
 // The stages of `experiment compliance`: per controller (the position PID at its gains scaled by
-// s, the factory controller, the cerebellum before and after learning) force probes while it
+// s, the factory controller, the cerebellum before learning, after learning and after learning
+// the payload and the band) force probes while it
 // tracks the circle and while it holds three of its poses, its MAE on the circle and the eight,
 // and its contacts (a rigid obstacle at the circle's fastest point, the person in the path, the
 // guiding person). The rules and levels are fixed here, the same for every controller
@@ -68,7 +69,14 @@ struct CompliancePlan {
   double obstacle_at_s = 0.0;       // the circle's fastest point, trial time
 };
 
+// The stages where the cerebellum learns the circle and the eight (the paper's 500 trials) when
+// another stage group already runs them (`experiment paper`); empty: the plan adds its own.
+struct CerebellarLearning {
+  std::string circle, eight;
+};
+
 // Throws ConfigError naming the task or arm file on bad input, or a gain the rule refuses.
-CompliancePlan make_compliance_plan(const std::string& config_dir, const std::string& out_dir, bool quick);
+CompliancePlan make_compliance_plan(const std::string& config_dir, const std::string& out_dir, bool quick,
+                                    const CerebellarLearning& reuse = {});
 
 }  // namespace purkinje::app

@@ -50,8 +50,8 @@ void write_intro(std::ostream& md, const CompliancePlan& plan, const ReportRun& 
      << "trial without the force); the cerebellum runs its probes with learning frozen.\n\n";
 }
 
-void write_stiffness(std::ostream& md, const CompliancePlan& plan, const std::vector<Measured>& all) {
-  md << "\n## Stiffness while tracking the circle and while holding its poses\n\n"
+void write_stiffness(std::ostream& md, const CompliancePlan& plan, const std::vector<Measured>& all, const std::string& h) {
+  md << "\n" << h << " Stiffness while tracking the circle and while holding its poses\n\n"
      << "Eigenvalues of the symmetric part of the 3x3 Cartesian stiffness (N/m, ascending) and the least-stiff "
         "direction, at the circle's points t = ";
   for (std::size_t p = 0; p < plan.point_times_s.size(); ++p) md << (p ? ", " : "") << fmt1(plan.point_times_s[p], "%.2f");
@@ -69,7 +69,7 @@ void write_stiffness(std::ostream& md, const CompliancePlan& plan, const std::ve
          << direction(x.m.track[p]) << " | " << eigenvalues(h) << " | " << direction(h) << " | "
          << (joints.empty() ? "-" : joints) << " |\n";
     }
-  md << "\n### Dynamic stiffness while tracking (|F| / |x| along the force, N/m)\n\nA " << fmt1(kProbeForceN)
+  md << "\n" << h << "# Dynamic stiffness while tracking (|F| / |x| along the force, N/m)\n\nA " << fmt1(kProbeForceN)
      << " N sinusoid along each axis from the trial's start, fitted over [" << fmt1(kDynamicFitFromS) << " s, 2 s).\n\n"
      << "| controller | 1 Hz x / y / z | 5 Hz x / y / z |\n|---|---|---|\n";
   for (const Measured& x : all) {
@@ -87,16 +87,22 @@ std::vector<std::array<double, 2>> pid_curve(const std::vector<Measured>& all, b
   return c;
 }
 
+int frontier_kind(const ComplianceController& k) {
+  if (k.controller == "position") return 0;
+  if (k.controller == "factory") return 1;
+  return k.key == "cerebellar-learnt" ? 2 : 3;
+}
+
 std::string frontier_figure(const std::vector<Measured>& all, const std::string& out_dir,
                             std::vector<std::string>& warnings) {
   const fs::path data = fs::path(out_dir) / "results" / "data";
   fs::create_directories(data);
   std::ofstream csv(data / "compliance_frontier.csv");
-  csv << "kind,stiffness_n_per_m,circle_mae_rad,eight_mae_rad\n";
+  csv << "kind,stiffness_n_per_m,circle_mae_rad,eight_mae_rad\n";  // kind: 0 PID, 1 factory, 2, 3 the cerebellum
   for (const Measured& x : all)
     if (std::isfinite(x.m.frontier_stiffness_n_per_m) && x.m.circle_mae.n > 0)
-      csv << (x.controller->controller == "position" ? 0 : x.controller->controller == "factory" ? 1 : 2) << ","
-          << x.m.frontier_stiffness_n_per_m << "," << x.m.circle_mae.mean << "," << x.m.eight_mae.mean << "\n";
+      csv << frontier_kind(*x.controller) << "," << x.m.frontier_stiffness_n_per_m << "," << x.m.circle_mae.mean << ","
+          << (x.m.eight_mae.n > 0 ? x.m.eight_mae.mean : NAN) << "\n";
   csv.close();
   const FigureContext c{out_dir, 1000, 0.002, &warnings};
   const std::string d = gnuplot_quoted("results/data/compliance_frontier.csv");
@@ -107,17 +113,19 @@ std::string frontier_figure(const std::vector<Measured>& all, const std::string&
     g << "set title '" << task << "'\nplot " << d << " skip 1 using ($1==0?$2:NaN):" << col
       << " with linespoints lw 2 pt 7 title 'position PID, gains x1 ... x1/32', " << d << " skip 1 using ($1==1?$2:NaN):"
       << col << " with points pt 5 ps 2 title 'factory', " << d << " skip 1 using ($1==2?$2:NaN):" << col
-      << " with points pt 9 ps 2.5 title 'cerebellum, learnt'\n";
+      << " with points pt 9 ps 2.5 title 'cerebellum, learnt', " << d << " skip 1 using ($1==3?$2:NaN):" << col
+      << " with points pt 11 ps 2.5 title 'cerebellum, payload and band learnt'\n";
   g << "unset multiplot\n";
   return render_figure(c, "compliance_frontier", g.str());
 }
 
-void write_frontier(std::ostream& md, const std::vector<Measured>& all,
-                    const std::string& out_dir, std::vector<std::string>& warnings) {
-  md << "\n## The frontier: MAE against stiffness\n\nStiffness: the 1 Hz dynamic stiffness while tracking, geometric "
+void write_frontier(std::ostream& md, const std::vector<Measured>& all, const std::string& out_dir,
+                    std::vector<std::string>& warnings, const std::string& h) {
+  md << "\n" << h << " The frontier: MAE against stiffness\n\nStiffness: the 1 Hz dynamic stiffness while tracking, geometric "
         "mean over x, y, z (static: the tracking eigenvalues' geometric mean over the points, - where a point's K is "
         "not positive definite). MAE: over the last 20 % of a stage's trials (the learnt cerebellum: its learning "
-        "stage's), same instant, delay-aligned beside it.\n\n"
+        "stage's; after the payload and band: frozen, on the bare circle, as the PID's), same instant, delay-aligned "
+        "beside it.\n\n"
      << "| controller | stiffness, 1 Hz (N/m) | static (N/m) | circle MAE, same instant | circle, delay-aligned | eight "
         "MAE, same instant | eight, delay-aligned |\n|---|---|---|---|---|---|---|\n";
   const Measured* cerebellum = nullptr;
@@ -148,9 +156,9 @@ std::string against(double f, double limit, bool inside) {
   return fmt1(f) + (inside ? " (inside)" : f > limit ? " (over)" : "");
 }
 
-void write_contact(std::ostream& md, const CompliancePlan& plan, const std::vector<Measured>& all) {
+void write_contact(std::ostream& md, const CompliancePlan& plan, const std::vector<Measured>& all, const std::string& h) {
   const double hand_t = kIsoTransientFactor * kIsoHandQuasiStaticN, arm_t = kIsoTransientFactor * kIsoForearmQuasiStaticN;
-  md << "\n## Contact, beside ISO/TS 15066 (hand " << n0(kIsoHandQuasiStaticN) << " N, forearm "
+  md << "\n" << h << " Contact, beside ISO/TS 15066 (hand " << n0(kIsoHandQuasiStaticN) << " N, forearm "
      << n0(kIsoForearmQuasiStaticN) << " N quasi-static; transient twice: " << n0(hand_t) << " / " << n0(arm_t)
      << " N)\n\nPeak: the largest |F| in the contact's first 0.5 s (transient); held: |F| 0.5 s after its onset "
         "(quasi-static). (over): above the hand's limit. (inside): the arm was already past the wall's plane when "
@@ -173,19 +181,24 @@ void write_contact(std::ostream& md, const CompliancePlan& plan, const std::vect
 
 }  // namespace
 
+void write_compliance_sections(std::ostream& md, const CompliancePlan& plan, const std::string& out_dir,
+                               std::vector<std::string>& warnings, const std::string& heading) {
+  const ForwardKinematics fk = make_forward_kinematics(load_task(plan.plan.circle_task_file).arm);
+  std::vector<Measured> all;
+  for (const ComplianceController& k : plan.controllers) all.push_back({&k, measure_controller(plan, k, out_dir, fk)});
+  write_stiffness(md, plan, all, heading);
+  write_frontier(md, all, out_dir, warnings, heading);
+  write_contact(md, plan, all, heading);
+}
+
 std::vector<std::string> write_compliance_report(const CompliancePlan& plan, const std::vector<StageOutcome>& outcomes,
                                                  const std::string& out_dir, const ReportRun& run) {
   std::vector<std::string> warnings;
   if (!gnuplot_available()) warnings.push_back("gnuplot not found (Debian: gnuplot-nox): no figures");
-  const ForwardKinematics fk = make_forward_kinematics(load_task(plan.plan.circle_task_file).arm);
-  std::vector<Measured> all;
-  for (const ComplianceController& k : plan.controllers) all.push_back({&k, measure_controller(plan, k, out_dir, fk)});
   std::ostringstream md;
   write_intro(md, plan, run);
   write_stages(md, plan.plan, outcomes, out_dir);
-  write_stiffness(md, plan, all);
-  write_frontier(md, all, out_dir, warnings);
-  write_contact(md, plan, all);
+  write_compliance_sections(md, plan, out_dir, warnings, "##");
   write_warnings(md, outcomes, warnings);
   std::ofstream((fs::path(out_dir) / "RESULTS.md").string()) << md.str();
   return warnings;

@@ -4,6 +4,7 @@
 // the stages' own CSV files. Off-RT.
 #pragma once
 
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,11 @@ namespace purkinje::app {
 inline constexpr double kIsoHandQuasiStaticN = 140.0;
 inline constexpr double kIsoForearmQuasiStaticN = 160.0;
 inline constexpr double kIsoTransientFactor = 2.0;
+
+// The stiffness, frontier and contact sections under `heading` ("##": their own report; "###":
+// the paper's), and <out>/results/compliance_frontier.png; a figure's failure into `warnings`.
+void write_compliance_sections(std::ostream& md, const CompliancePlan& plan, const std::string& out_dir,
+                               std::vector<std::string>& warnings, const std::string& heading);
 
 // Writes <out>/RESULTS.md and <out>/results/compliance_frontier.png; returns the warnings.
 std::vector<std::string> write_compliance_report(const CompliancePlan& plan, const std::vector<StageOutcome>& outcomes,
