@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "purkinje/types/error.hpp"
+#include "experiment/compliance_plan.hpp"
 #include "experiment/stage_builder.hpp"
 #include "experiment/task_path.hpp"
 
@@ -145,6 +146,11 @@ Plan make_plan(const std::string& config_dir, const std::string& out_dir, bool q
   b.add_all(eight, "eight", n_learn, {}, "", true, "eight");
   b.add_all(unseen, "unseen", n_learn, {}, "", true, "unseen");
   add_sensitivity(b, plan, circle);
+  // Compliance, its learnt cerebellum the circle's and the eight's stages above.
+  auto compliance = std::make_shared<CompliancePlan>(
+      make_compliance_plan(config_dir, out_dir, quick, {"circle-cerebellar", "eight-cerebellar"}));
+  plan.stages.insert(plan.stages.end(), compliance->plan.stages.begin(), compliance->plan.stages.end());
+  plan.compliance = std::move(compliance);
   return plan;
 }
 

@@ -1,10 +1,11 @@
 // The stages of `experiment paper` and the task file each one runs: the paper's tasks for both
-// controllers, the unstructured sequence on the learnt circle, the unseen trajectory and the
-// sensitivity points. Off-RT, before any stage starts.
+// controllers, the unstructured sequence on the learnt circle, the unseen trajectory, the
+// sensitivity points and the compliance stage group. Off-RT, before any stage starts.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -41,6 +42,8 @@ struct Stage {
   std::string sensitivity; // sensitivity point label (stiffness 0.5x, delay 20 ms ...); empty: none
 };
 
+struct CompliancePlan;
+
 struct Plan {
   bool quick = false;
   std::vector<Stage> stages;
@@ -48,6 +51,8 @@ struct Plan {
   std::uint64_t final_window_trials = 0;  // sensitivity: the final MAE is the mean of these last trials
   std::uint64_t sensitivity_trials = 0;
   std::string circle_task_file;           // for the path plots' kinematics
+  // The compliance stage group (`experiment paper`), its stages among `stages`; null: none.
+  std::shared_ptr<const CompliancePlan> compliance;
   // The paper's windows for a task of `trials` (Tables III / IV), scaled in quick mode.
   static std::vector<TrialWindow> windows(const std::string& task, std::uint64_t trials);
   const Stage* find(const std::string& name) const;

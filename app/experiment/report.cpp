@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "config/task_config.hpp"
+#include "experiment/compliance_report.hpp"
 #include "experiment/figures.hpp"
 #include "experiment/stage_csv.hpp"
 #include "run/child_program.hpp"
@@ -292,10 +293,14 @@ void write_warnings(std::ostream& md, const std::vector<StageOutcome>& outcomes,
   for (const std::string& w : warnings) md << "- " << w << "\n";
 }
 
-// The compliance experiment reports on its own (experiment compliance); the paper's results point to it.
-static void write_compliance_pointer(std::ostream& md) {
-  md << "\n## Compliance\n\nStiffness, contact force against ISO/TS 15066 and the accuracy-compliance frontier per\n"
-        "controller, from `purkinje experiment compliance`: [docs/compliance.md](compliance.md).\n";
+// The compliance stage group's sections, as `experiment compliance` writes them (docs/compliance.md).
+static void write_compliance(std::ostream& md, const ReportInput& r, std::vector<std::string>& warnings) {
+  if (!r.plan.compliance) return;
+  md << "\n## Compliance\n\nStiffness, contact force against ISO/TS 15066 and the accuracy-compliance frontier per "
+        "controller: the rules in docs/compliance.md, the same stages as `purkinje experiment compliance`"
+     << (r.plan.quick ? " --quick" : "") << " (the learnt cerebellum: the circle-cerebellar and eight-cerebellar "
+        "stages above).\n";
+  write_compliance_sections(md, *r.plan.compliance, r.out_dir, warnings, "###");
 }
 
 std::vector<std::string> write_report(const Plan& plan, const std::vector<StageOutcome>& outcomes,
@@ -320,8 +325,8 @@ std::vector<std::string> write_report(const Plan& plan, const std::vector<StageO
   write_forces(md, r);
   write_unseen(md, r);
   write_sensitivity(md, r);
+  write_compliance(md, r, warnings);
   write_warnings(md, outcomes, warnings);
-  write_compliance_pointer(md);
   std::ofstream((fs::path(out_dir) / "RESULTS.md").string()) << md.str();
   return warnings;
 }

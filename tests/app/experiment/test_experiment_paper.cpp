@@ -1,5 +1,6 @@
 // `purkinje experiment paper --quick` end to end: every stage runs as its own process, and the
-// report's tables hold exactly the numbers the stages' own trials.csv files give.
+// report's tables, its compliance section's included, hold exactly the numbers the stages' own
+// trials.csv and forces.csv files give.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "compliance_tables.hpp"
 #include "program_runner.hpp"
 #include "temp_dir.hpp"
 
@@ -155,6 +157,12 @@ TEST(ExperimentPaper, QuickRunsEveryStageAndItsTablesHoldTheStagesOwnNumbers) {
   expect_learning_tables(out);
   expect_sensitivity_table(out);
   expect_block_forces(out);
+  // The compliance stage group: its section's tables, its learnt cerebellum the paper's.
+  const std::string report = read_text(out / "RESULTS.md");
+  const std::size_t section = report.find("\n## Compliance\n");
+  ASSERT_NE(section, std::string::npos);
+  expect_compliance_tables(report.substr(section), out, {"circle-cerebellar", "eight-cerebellar"});
+  EXPECT_TRUE(fs::exists(out / "results" / "compliance_frontier.png"));
 }
 
 }  // namespace
