@@ -19,31 +19,7 @@ namespace fs = std::filesystem;
 
 constexpr const char* kAxes[3] = {"x", "y", "z"};
 
-// Each joint linearised for the gain rule: its SEA, URDF damping and own inertia's range over
-// every 10th sample of the circle and the eight (the poses the experiment runs through).
-std::vector<JointPlant> joint_plants(const TaskConfig& circle, const TaskConfig& eight) {
-  const JointDynamics dynamics = make_joint_dynamics(circle.arm);
-  if (!dynamics.inertia_kgm2) throw NoSimulatorError("this build has no simulator: the gain rule needs the arm's inertia");
-  std::vector<JointPlant> plants(circle.arm.joints.size());
-  for (std::size_t j = 0; j < plants.size(); ++j) {
-    plants[j].joint = circle.arm.joints[j];
-    plants[j].sea = circle.arm.sea[j];
-    plants[j].link_damping_nms_per_rad = dynamics.damping_nms_per_rad[j];
-    plants[j].link_inertia_min_kgm2 = 1e300;
-  }
-  for (const TaskConfig* t : {&circle, &eight}) {
-    const Trajectory path = make_trajectory(t->position_path, t->velocity_path, t->sample_period_s,
-                                            t->samples_per_trial, t->segments);
-    for (std::size_t k = 0; k < path.samples.size(); k += 10) {
-      const JointVector m = dynamics.inertia_kgm2(path.samples[k].position_rad);
-      for (std::size_t j = 0; j < plants.size(); ++j) {
-        plants[j].link_inertia_min_kgm2 = std::min(plants[j].link_inertia_min_kgm2, m[j]);
-        plants[j].link_inertia_max_kgm2 = std::max(plants[j].link_inertia_max_kgm2, m[j]);
-      }
-    }
-  }
-  return plants;
-}
+
 
 // The arm file with the rule's gains at s times the default P.
 std::string position_arm_yaml(const TaskConfig& t, const std::vector<RuleGains>& gains, double scale) {
@@ -252,6 +228,30 @@ void add_cerebellar_controllers(Context& c, bool quick, const CerebellarLearning
 
 }  // namespace
 
+std::vector<JointPlant> rule_joint_plants(const TaskConfig& circle, const TaskConfig& eight) {
+  const JointDynamics dynamics = make_joint_dynamics(circle.arm);
+  if (!dynamics.inertia_kgm2) throw NoSimulatorError("this build has no simulator: the gain rule needs the arm's inertia");
+  std::vector<JointPlant> plants(circle.arm.joints.size());
+  for (std::size_t j = 0; j < plants.size(); ++j) {
+    plants[j].joint = circle.arm.joints[j];
+    plants[j].sea = circle.arm.sea[j];
+    plants[j].link_damping_nms_per_rad = dynamics.damping_nms_per_rad[j];
+    plants[j].link_inertia_min_kgm2 = 1e300;
+  }
+  for (const TaskConfig* t : {&circle, &eight}) {
+    const Trajectory path = make_trajectory(t->position_path, t->velocity_path, t->sample_period_s,
+                                            t->samples_per_trial, t->segments);
+    for (std::size_t k = 0; k < path.samples.size(); k += 10) {
+      const JointVector m = dynamics.inertia_kgm2(path.samples[k].position_rad);
+      for (std::size_t j = 0; j < plants.size(); ++j) {
+        plants[j].link_inertia_min_kgm2 = std::min(plants[j].link_inertia_min_kgm2, m[j]);
+        plants[j].link_inertia_max_kgm2 = std::max(plants[j].link_inertia_max_kgm2, m[j]);
+      }
+    }
+  }
+  return plants;
+}
+
 CompliancePlan make_compliance_plan(const std::string& config_dir, const std::string& out_dir, bool quick,
                                     const CerebellarLearning& reuse) {
   CompliancePlan out;
@@ -268,7 +268,7 @@ CompliancePlan make_compliance_plan(const std::string& config_dir, const std::st
   PlanBuilder builder(out.plan, out_dir, quick);
   Context c{builder, out, circle, eight, path, quick ? 3u : 10u};
   add_cerebellar_controllers(c, quick, reuse);  // the longest stages first
-  add_position_controllers(c, quick, joint_plants(circle, eight));
+  add_position_controllers(c, quick, rule_joint_plants(circle, eight));
   ComplianceController factory = named("factory", "factory", "factory");
   add_controller_stages(c, factory, {}, "", "", Beside::kContactAndMae);
   out.controllers.push_back(std::move(factory));

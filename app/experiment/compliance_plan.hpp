@@ -69,6 +69,11 @@ struct CompliancePlan {
   double obstacle_at_s = 0.0;       // the circle's fastest point, trial time
 };
 
+// Each joint linearised for the gain rule: its SEA, URDF damping and own inertia's range over
+// every 10th sample of the circle and the eight (the poses the experiment runs through). Throws
+// NoSimulatorError in a build without the simulator (the inertia comes from it).
+std::vector<JointPlant> rule_joint_plants(const TaskConfig& circle, const TaskConfig& eight);
+
 // The stages where the cerebellum learns the circle and the eight (the paper's 500 trials) when
 // another stage group already runs them (`experiment paper`); empty: the plan adds its own.
 struct CerebellarLearning {

@@ -350,6 +350,18 @@ TEST(TaskConfigBadInput, ZeroBlockNormalIsNotADirection) {
                     "perturbations[0].normal: expected a non-zero direction [x, y, z], got a list of 3");
 }
 
+// 100 Hz: a quarter of the 2 ms loop's Nyquist rate (the reader's bound).
+TEST(TaskConfigBadInput, PushFrequencyAboveTheLoopsBoundNamesTheRange) {
+  expect_task_error("perturbations: []", "perturbations:\n  - {type: push, trials: [0, 1], force_n: [0, 0, 4], frequency_hz: 200}\n", "frequency_hz: 200", 68,
+                    "perturbations[0].frequency_hz: expected a number in [0, 100], got '200'");
+}
+
+// A wall appears at start_s into its trials: a negative time is before the trial exists.
+TEST(TaskConfigBadInput, NegativeBlockStartNamesTheRange) {
+  expect_task_error("perturbations: []", "perturbations:\n  - {type: block, trials: [0, 1], point_m: [0, 0, 0], start_s: -1}\n", "start_s: -1", 64,
+                    "perturbations[0].start_s: expected a number in [0, 1000], got '-1'");
+}
+
 TEST(TaskConfigBadInput, ControllerParameterMappingIsNotAValue) {
   expect_task_error("  cerebellar: {pipeline: auto}", "  cerebellar: {alpha: {a: 1}}", "alpha", 23,
                     "controllers.cerebellar.alpha: expected a number, a list of numbers, a string or true/false, "

@@ -40,9 +40,11 @@ gtest_discover_tests(test_app_sweep_slurm TEST_PREFIX "app." DISCOVERY_TIMEOUT 3
   ENVIRONMENT "PURKINJE_SLURM_CLUSTER=${slurm_cluster}" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 
 # The stiffness estimator against analytic plants (a link under a PD, with a series spring, a
-# 2-link arm, a driven mass-spring-damper); well under a second.
-add_executable(test_app_stiffness test_stiffness.cpp)
+# 2-link arm, a driven mass-spring-damper) and the position PID's gain rule against its analytic
+# reason (critical damping, Routh-Hurwitz); about a second.
+add_executable(test_app_stiffness test_stiffness.cpp test_gain_rule.cpp)
 target_link_libraries(test_app_stiffness PRIVATE purkinje::app GTest::gtest_main)
+target_compile_definitions(test_app_stiffness PRIVATE PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_app_stiffness TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)
 
 # `experiment compliance --quick` (~100 s here, loaded): its tables against the stages' own CSV files.
