@@ -230,7 +230,8 @@ void add_cerebellar_controllers(Context& c, bool quick, const CerebellarLearning
 
 std::vector<JointPlant> rule_joint_plants(const TaskConfig& circle, const TaskConfig& eight) {
   const JointDynamics dynamics = make_joint_dynamics(circle.arm);
-  if (!dynamics.inertia_kgm2) throw NoSimulatorError("this build has no simulator: the gain rule needs the arm's inertia");
+  if (!dynamics.inertia_kgm2)
+    throw NoSimulatorError("this build has no simulator: the gain rule needs the arm's inertia");
   std::vector<JointPlant> plants(circle.arm.joints.size());
   for (std::size_t j = 0; j < plants.size(); ++j) {
     plants[j].joint = circle.arm.joints[j];

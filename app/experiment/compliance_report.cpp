@@ -50,7 +50,8 @@ void write_intro(std::ostream& md, const CompliancePlan& plan, const ReportRun& 
      << "trial without the force); the cerebellum runs its probes with learning frozen.\n\n";
 }
 
-void write_stiffness(std::ostream& md, const CompliancePlan& plan, const std::vector<Measured>& all, const std::string& h) {
+void write_stiffness(std::ostream& md, const CompliancePlan& plan, const std::vector<Measured>& all,
+                     const std::string& h) {
   md << "\n" << h << " Stiffness while tracking the circle and while holding its poses\n\n"
      << "Eigenvalues of the symmetric part of the 3x3 Cartesian stiffness (N/m, ascending) and the least-stiff "
         "direction, at the circle's points t = ";
@@ -121,9 +122,9 @@ std::string frontier_figure(const std::vector<Measured>& all, const std::string&
 
 void write_frontier(std::ostream& md, const std::vector<Measured>& all, const std::string& out_dir,
                     std::vector<std::string>& warnings, const std::string& h) {
-  md << "\n" << h << " The frontier: MAE against stiffness\n\nStiffness: the 1 Hz dynamic stiffness while tracking, geometric "
-        "mean over x, y, z (static: the tracking eigenvalues' geometric mean over the points, - where a point's K is "
-        "not positive definite). MAE: over the last 20 % of a stage's trials (the learnt cerebellum: its learning "
+  md << "\n" << h << " The frontier: MAE against stiffness\n\nStiffness: the 1 Hz dynamic stiffness while "
+        "tracking, geometric mean over x, y, z (static: the tracking eigenvalues' geometric mean over the points, - "
+        "where a point's K is not positive definite). MAE: over the last 20 % of a stage's trials (the learnt cerebellum: its learning "
         "stage's; after the payload and band: frozen, on the bare circle, as the PID's), same instant, delay-aligned "
         "beside it.\n\n"
      << "| controller | stiffness, 1 Hz (N/m) | static (N/m) | circle MAE, same instant | circle, delay-aligned | eight "
@@ -156,7 +157,8 @@ std::string against(double f, double limit, bool inside) {
   return fmt1(f) + (inside ? " (inside)" : f > limit ? " (over)" : "");
 }
 
-void write_contact(std::ostream& md, const CompliancePlan& plan, const std::vector<Measured>& all, const std::string& h) {
+void write_contact(std::ostream& md, const CompliancePlan& plan, const std::vector<Measured>& all,
+                   const std::string& h) {
   const double hand_t = kIsoTransientFactor * kIsoHandQuasiStaticN, arm_t = kIsoTransientFactor * kIsoForearmQuasiStaticN;
   md << "\n" << h << " Contact, beside ISO/TS 15066 (hand " << n0(kIsoHandQuasiStaticN) << " N, forearm "
      << n0(kIsoForearmQuasiStaticN) << " N quasi-static; transient twice: " << n0(hand_t) << " / " << n0(arm_t)

@@ -352,13 +352,17 @@ TEST(TaskConfigBadInput, ZeroBlockNormalIsNotADirection) {
 
 // 100 Hz: a quarter of the 2 ms loop's Nyquist rate (the reader's bound).
 TEST(TaskConfigBadInput, PushFrequencyAboveTheLoopsBoundNamesTheRange) {
-  expect_task_error("perturbations: []", "perturbations:\n  - {type: push, trials: [0, 1], force_n: [0, 0, 4], frequency_hz: 200}\n", "frequency_hz: 200", 68,
+  expect_task_error("perturbations: []",
+                    "perturbations:\n  - {type: push, trials: [0, 1], force_n: [0, 0, 4], frequency_hz: 200}\n",
+                    "frequency_hz: 200", 68,
                     "perturbations[0].frequency_hz: expected a number in [0, 100], got '200'");
 }
 
 // A wall appears at start_s into its trials: a negative time is before the trial exists.
 TEST(TaskConfigBadInput, NegativeBlockStartNamesTheRange) {
-  expect_task_error("perturbations: []", "perturbations:\n  - {type: block, trials: [0, 1], point_m: [0, 0, 0], start_s: -1}\n", "start_s: -1", 64,
+  expect_task_error("perturbations: []",
+                    "perturbations:\n  - {type: block, trials: [0, 1], point_m: [0, 0, 0], start_s: -1}\n",
+                    "start_s: -1", 64,
                     "perturbations[0].start_s: expected a number in [0, 1000], got '-1'");
 }
 

@@ -48,7 +48,8 @@ inline constexpr double kPrinted4 = 0.5e-4 + 1e-9;  // 4 decimals
 
 // Rows: position x1, x1/32, factory, the learnt cerebellum (its learning stages' MAE) and the one
 // after the payload and band (circle only, frozen on the bare circle: its eight is n/a).
-inline void expect_frontier_table(const std::string& report, const std::filesystem::path& out, const LearntStages& learnt) {
+inline void expect_frontier_table(const std::string& report, const std::filesystem::path& out,
+                                  const LearntStages& learnt) {
   const std::string cell = R"(\s*(?:([0-9.]+) ± ([0-9.]+)|(n/a))\s*)";
   const std::regex row(R"(^\| ([a-z0-9/ ]+) \| [0-9\-]+ \| [0-9\-]+ \|)" + cell + R"(\|)" + cell + R"(\|)" + cell +
                        R"(\|)" + cell + R"(\|$)");
