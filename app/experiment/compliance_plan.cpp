@@ -19,8 +19,6 @@ namespace fs = std::filesystem;
 
 constexpr const char* kAxes[3] = {"x", "y", "z"};
 
-
-
 // The arm file with the rule's gains at s times the default P.
 std::string position_arm_yaml(const TaskConfig& t, const std::vector<RuleGains>& gains, double scale) {
   std::string p = "[", i = "[", d = "[";

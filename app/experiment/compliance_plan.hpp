@@ -1,10 +1,10 @@
-// The stages of `experiment compliance`: per controller (the position PID at its gains scaled by
-// s, the factory controller, the cerebellum before learning, after learning and after learning
-// the payload and the band) force probes while it
-// tracks the circle and while it holds three of its poses, its MAE on the circle and the eight,
-// and its contacts (a rigid obstacle at the circle's fastest point, the person in the path, the
-// guiding person). The rules and levels are fixed here, the same for every controller
-// (docs/compliance.md). Off-RT, before any stage starts.
+// The stages of `experiment compliance`, on their own or as a stage group of `experiment paper`:
+// per controller (the position PID at its gains scaled by s, the factory controller, the
+// cerebellum before learning, after learning and after learning the payload and the band) force
+// probes while it tracks the circle and while it holds three of its poses, its MAE on the circle
+// and the eight, and its contacts (a rigid obstacle at the circle's fastest point, the person in
+// the path, the guiding person). The rules and levels are fixed here, the same for every
+// controller (docs/compliance.md). Off-RT, before any stage starts.
 #pragma once
 
 #include <array>
