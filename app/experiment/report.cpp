@@ -297,8 +297,8 @@ void write_warnings(std::ostream& md, const std::vector<StageOutcome>& outcomes,
 static void write_compliance(std::ostream& md, const ReportInput& r, std::vector<std::string>& warnings) {
   if (!r.plan.compliance) return;
   md << "\n## Compliance\n\nStiffness, contact force against ISO/TS 15066 and the accuracy-compliance frontier per "
-        "controller: the rules in docs/compliance.md, the same stages as `purkinje experiment compliance`"
-     << (r.plan.quick ? " --quick" : "") << " (the learnt cerebellum: the circle-cerebellar and eight-cerebellar "
+        "controller: the rules in docs/compliance.md, the same stages as `purkinje experiment compliance"
+     << (r.plan.quick ? " --quick" : "") << "` (the learnt cerebellum: the circle-cerebellar and eight-cerebellar "
         "stages above).\n";
   write_compliance_sections(md, *r.plan.compliance, r.out_dir, warnings, "###");
 }
