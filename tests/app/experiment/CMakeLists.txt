@@ -1,6 +1,6 @@
 # The experiment room.
-# `experiment paper --quick` (~40 s here): every stage a child process, and the report's tables
-# checked against the stages' own trials.csv.
+# `experiment paper --quick` with its compliance group (60-120 s here at load 7-12): every stage a
+# child process, and the report's tables checked against the stages' own trials.csv and forces.csv.
 add_executable(test_app_experiment test_experiment_paper.cpp)
 target_link_libraries(test_app_experiment PRIVATE GTest::gtest_main)
 target_compile_definitions(test_app_experiment PRIVATE
@@ -47,7 +47,7 @@ target_link_libraries(test_app_stiffness PRIVATE purkinje::app GTest::gtest_main
 target_compile_definitions(test_app_stiffness PRIVATE PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_app_stiffness TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)
 
-# `experiment compliance --quick` (~100 s here, loaded): its tables against the stages' own CSV files.
+# `experiment compliance --quick` (~50-60 s here at load 8-10): its tables against the stages' own CSV files.
 add_executable(test_app_experiment_compliance test_experiment_compliance.cpp)
 target_link_libraries(test_app_experiment_compliance PRIVATE GTest::gtest_main)
 target_compile_definitions(test_app_experiment_compliance PRIVATE
