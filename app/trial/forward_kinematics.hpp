@@ -25,9 +25,8 @@ struct JointDynamics {
 };
 JointDynamics make_joint_dynamics(const sim::ArmConfig& config);
 
-// How the loop holds this arm where it has only torque: the `hold` controller's PD (30 N m/rad,
-// 1.5 N m s/rad: the default fallback's gains, stable on Baxter's springs) to the held pose,
-// plus, unless the robot adds its own gravity compensation to torque commands, the holding
+// How the loop holds this arm where it has only torque: a PD to the held pose (the `hold`
+// controller's 30 N m/rad; damping ratio 0.7 on each joint's inertia at the initial pose), plus, unless the robot adds its own gravity compensation to torque commands, the holding
 // torque at the measured pose (gravity, the assist spring, identified friction offsets),
 // clipped to the URDF's effort limits. Null without the simulator.
 std::unique_ptr<TorqueHold> make_gravity_hold(const sim::ArmConfig& config, bool robot_compensates_gravity);

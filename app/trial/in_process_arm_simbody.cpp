@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -87,7 +88,17 @@ class GravityHold final : public TorqueHold {
  public:
   GravityHold(const sim::ArmConfig& config, bool with_gravity)
       : model_(sim::load_arm_chain(config), config.s1_assist, sim::arm_friction(config)), with_gravity_(with_gravity) {
-    for (std::size_t j = 0; j < model_.dof(); ++j) limit_nm_[j] = model_.chain().joints[j].effort_nm;
+    JointVector q_ref{}, zero{};
+    for (std::size_t j = 0; j < config.initial_position_rad.size() && j < kMaxJoints; ++j)
+      q_ref[j] = config.initial_position_rad[j];
+    const JointVector at_rest = model_.inverse_dynamics_nm(q_ref, zero, zero);
+    for (std::size_t j = 0; j < model_.dof(); ++j) {
+      limit_nm_[j] = model_.chain().joints[j].effort_nm;
+      JointVector unit{};
+      unit[j] = 1.0;
+      const double inertia_kgm2 = model_.inverse_dynamics_nm(q_ref, zero, unit)[j] - at_rest[j];  // M_jj
+      kd_nms_per_rad_[j] = 2.0 * kDampingRatio * std::sqrt(kKpNmPerRad * std::max(inertia_kgm2, 0.0));
+    }
   }
 
   void hold_torque_nm(const JointVector& hold_rad, const JointState* state, JointVector& torque_nm) noexcept override {
@@ -96,18 +107,22 @@ class GravityHold final : public TorqueHold {
     if (with_gravity_) torque_nm = model_.holding_torque_nm(state != nullptr ? state->position_rad : hold_rad);
     if (state != nullptr) {
       for (std::size_t j = 0; j < model_.dof(); ++j)
-        torque_nm[j] += kKpNmPerRad * (hold_rad[j] - state->position_rad[j]) - kKdNmsPerRad * state->velocity_rad_s[j];
+        torque_nm[j] += kKpNmPerRad * (hold_rad[j] - state->position_rad[j]) -
+                        kd_nms_per_rad_[j] * state->velocity_rad_s[j];
     }
     for (std::size_t j = 0; j < model_.dof(); ++j)
       if (limit_nm_[j] > 0.0) torque_nm[j] = std::clamp(torque_nm[j], -limit_nm_[j], limit_nm_[j]);
   }
 
  private:
-  static constexpr double kKpNmPerRad = 30.0;
-  static constexpr double kKdNmsPerRad = 1.5;
+  static constexpr double kKpNmPerRad = 30.0;  // the `hold` controller's
+  // Each joint damped to this ratio on its own inertia at the arm's initial pose: the `hold`
+  // controller's fixed 1.5 N m s/rad leaves S1 ringing (ratio about 0.1) after a fault in motion.
+  static constexpr double kDampingRatio = 0.7;
   sim::ArmModel model_;
   bool with_gravity_;
   JointVector limit_nm_{};
+  JointVector kd_nms_per_rad_{};
 };
 
 }  // namespace

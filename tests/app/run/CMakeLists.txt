@@ -61,13 +61,23 @@ if(TARGET purkinje_controller_cerebellar)
 endif()
 gtest_discover_tests(test_app_resume TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
+# A plugin that outputs NaN after 100 updates, kept out of the real plugin directory.
+set(app_test_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
+add_library(purkinje_test_plugin_nan_torque MODULE nan_torque_plugin.cpp)
+target_link_libraries(purkinje_test_plugin_nan_torque PRIVATE purkinje::plugin_api)
+set_target_properties(purkinje_test_plugin_nan_torque PROPERTIES
+  OUTPUT_NAME nan_torque PREFIX "libpurkinje_" LIBRARY_OUTPUT_DIRECTORY ${app_test_plugin_dir}
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
 # `sim-robot` and `run --hal dds` as two processes over Cyclone on loopback, and the DDS
 # side's pieces. Each test has its own domain id; Cyclone is bound to lo.
 add_executable(test_app_dds test_run_over_dds.cpp)
 target_link_libraries(test_app_dds PRIVATE purkinje::app GTest::gtest_main)
 target_compile_definitions(test_app_dds PRIVATE
-  PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PURKINJE_PROGRAM="$<TARGET_FILE:purkinje>")
-add_dependencies(test_app_dds purkinje)
+  PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PURKINJE_PROGRAM="$<TARGET_FILE:purkinje>"
+  PURKINJE_TEST_APP_PLUGIN_DIR="${app_test_plugin_dir}")
+add_dependencies(test_app_dds purkinje purkinje_test_plugin_nan_torque)
+
 if(TARGET purkinje_controller_position)
   add_dependencies(test_app_dds purkinje_controller_position)
 endif()
@@ -80,13 +90,6 @@ target_link_libraries(test_app_live PRIVATE purkinje::app purkinje_test_alloc_gu
 gtest_discover_tests(test_app_live TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/dds/cyclonedds-loopback.xml")
 
-# A plugin that outputs NaN after 100 updates, kept out of the real plugin directory.
-set(app_test_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
-add_library(purkinje_test_plugin_nan_torque MODULE nan_torque_plugin.cpp)
-target_link_libraries(purkinje_test_plugin_nan_torque PRIVATE purkinje::plugin_api)
-set_target_properties(purkinje_test_plugin_nan_torque PROPERTIES
-  OUTPUT_NAME nan_torque PREFIX "libpurkinje_" LIBRARY_OUTPUT_DIRECTORY ${app_test_plugin_dir}
-  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 # 100 swaps in-process with the full cerebellum (mock HAL: zero allocations) and on the
 # Simbody arm (the torque-step bound). Own executable: the allocation guard replaces new/delete.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +17,9 @@
 #include <vector>
 
 #include "child_process.hpp"
+#include "config/arm_config_file.hpp"
+#include "purkinje/sim/arm_model.hpp"
+#include "purkinje/sim/identified_chain.hpp"
 #include "dds_program_helpers.hpp"
 #include "program_runner.hpp"
 #include "run/start_approach.hpp"
@@ -285,6 +289,78 @@ TEST(DdsProgram, NoRobotOnTheDomainIsARecordedFault) {
   const std::string summary = read_text(out / "summary.json");
   EXPECT_NE(summary.find("\"what\": \"no joint state on"), std::string::npos) << summary;
   EXPECT_EQ(json_number(summary, "trials", "totals"), 0.0);
+}
+
+// Column `name` of a telemetry CSV, as text, one per row.
+std::vector<std::string> telemetry_column(const std::string& csv, const std::string& name) {
+  const std::vector<std::string> rows = lines_of(csv);
+  std::vector<std::string> out;
+  if (rows.empty()) return out;
+  std::istringstream header(rows[0]);
+  std::size_t index = 0;
+  bool found = false;
+  for (std::string cell; std::getline(header, cell, ','); ++index)
+    if (cell == name) {
+      found = true;
+      break;
+    }
+  if (!found) return out;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    std::istringstream row(rows[r]);
+    std::string cell;
+    for (std::size_t c = 0; c <= index && std::getline(row, cell, ','); ++c) {
+    }
+    out.push_back(cell);
+  }
+  return out;
+}
+
+// A robot that offers only torque (`modes: [torque]`), its controller's output NaN after 0.2 s:
+// the loop's own hold takes over, not the `hold` plugin, and keeps the arm where the fault
+// found it. The suppression is fed (the controller carries gravity), so sim-robot adds none:
+// a PD of the `hold` gains alone would settle G/kp away, which the test computes at the
+// fault's pose and requires to be large, so that the bound tells the two apart.
+TEST(DdsProgram, OnATorqueOnlyRobotAFaultHandsTheArmToTheGravityCompensatedHold) {
+  TempDir dir;
+  std::string text = read_text(dds_config(dir, 183));
+  text.replace(text.find("modes: [position, torque]"), 25, "modes: [torque]");
+  const std::string config = dir.write("torque-only.yaml", text);
+  ChildProcess robot = start_robot(config, dir);
+  ASSERT_TRUE(robot.started());
+  const fs::path out = dir.path() / "dds";
+  const std::string nan_plugin = std::string(PURKINJE_TEST_APP_PLUGIN_DIR) + "/libpurkinje_nan_torque.so";
+  const auto r = purkinje::app::testing::run_program(
+      "run config/tasks/circle.yaml --controller '" + nan_plugin + "' --trials 1 --hal dds --dds-config '" + config +
+          "' --realtime --telemetry all --out '" + out.string() + "'",
+      dir);
+  ASSERT_EQ(r.exit_code, 0) << joined(r.err_lines) << read_text(dir.path() / "robot.log");
+  const std::string summary = read_text(out / "summary.json");
+  EXPECT_NE(summary.find("\"fallback\": \"loop-hold\""), std::string::npos) << summary;
+  const std::vector<Fault> faults = faults_of(summary);
+  ASSERT_EQ(faults.size(), 1u) << summary;
+  EXPECT_EQ(faults[0].kind, "non_finite");
+  const std::vector<std::string> rows = lines_of(read_text(out / "trials.csv"));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].substr(rows[1].rfind(',') + 1), "non_finite>loop-hold") << rows[1];
+
+  const std::string telemetry = read_text(out / "telemetry.csv");
+  EXPECT_EQ(telemetry_column(telemetry, "cmd_mode").back(), "torque");
+  purkinje::JointVector at_fault{}, at_end{};
+  const char* joints[] = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
+  for (std::size_t j = 0; j < 7; ++j) {
+    const std::vector<std::string> q = telemetry_column(telemetry, std::string("q_") + joints[j]);
+    ASSERT_GT(q.size(), faults[0].tick + 500) << "a second of telemetry after the fault";
+    at_fault[j] = std::stod(q[faults[0].tick]);
+    at_end[j] = std::stod(q.back());
+  }
+  const purkinje::sim::ArmConfig arm = app::load_arm_config(kSource + "/config/arm/baxter_left.yaml");
+  const purkinje::sim::ArmModel model(purkinje::sim::load_arm_chain(arm), arm.s1_assist,
+                                      purkinje::sim::arm_friction(arm));
+  constexpr double kHoldKpNmPerRad = 30.0;  // the `hold` plugin's default
+  const double pd_sag_rad = std::abs(model.holding_torque_nm(at_fault)[1]) / kHoldKpNmPerRad;
+  ASSERT_GT(pd_sag_rad, 0.3);
+  EXPECT_LT(std::abs(at_end[1] - at_fault[1]), pd_sag_rad / 5.0)
+      << "S1 from " << at_fault[1] << " to " << at_end[1] << " rad; the PD alone sags " << pd_sag_rad;
 }
 
 TEST(DdsProgram, BadDdsConfigIsOneLineNamingFileLineAndForm) {
