@@ -242,6 +242,7 @@ void read_controller_parameters(YamlMap& root, const std::string& path, TaskConf
   if (!controllers.IsMap()) root.fail(controllers, "controllers", "a mapping of controller name: {parameters}");
   for (const auto& kv : controllers) {
     const std::string name = kv.first.Scalar();
+    task.controller_origins.emplace(name, yaml_origin(path, kv.first));
     task.controllers.emplace(name, read_parameters(kv.second, path, "controllers." + name, task.controller_values[name]));
   }
 }
@@ -259,7 +260,7 @@ TaskConfig load_task(const std::string& path) {
                       task.arm_file + "'");
   read_trajectory(root, path, task);
   read_trials(root, task);
-  task.seed = static_cast<std::uint64_t>(root.integer("seed", 1234, 0, std::int64_t{1} << 53));
+  task.seed = static_cast<std::uint64_t>(root.integer("seed", 1234, 0, kMaxSeed));
   if (std::optional<YamlMap> metrics = root.optional_map("metrics")) {
     task.aligned_delay_s = metrics->number("aligned_delay_s", task.aligned_delay_s, 0.0, 1.0);
     metrics->reject_unknown_keys();

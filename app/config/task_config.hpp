@@ -47,6 +47,9 @@ struct ScheduledSwitch {
 // Default torque-rate bound: libfranka's kMaxTorqueRate, 2 N m per 2 ms tick (see task_config.cpp).
 inline constexpr double kDefaultMaxTorqueRateNmS = 1000.0;
 
+// Seeds up to 2^53: summary.json records the seed, and JSON readers hold numbers as doubles.
+inline constexpr std::int64_t kMaxSeed = std::int64_t{1} << 53;
+
 struct TaskConfig {
   std::string file;
   std::string name;
@@ -76,6 +79,7 @@ struct TaskConfig {
   // of 100 trials' run, and a crash costs at most 100 trials, recomputed on resume.
   std::uint64_t checkpoint_every_trials = 100;
   std::map<std::string, ParameterSet> controllers;
+  std::map<std::string, std::string> controller_origins;  // block name -> file:line:col of its key
   // The same values in file order, for the record in summary.json.
   std::map<std::string, std::vector<std::pair<std::string, ParameterSet::Value>>> controller_values;
 

@@ -1,9 +1,11 @@
 #include "config/yaml_reader.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <utility>
 
@@ -17,11 +19,72 @@ std::string format_number(double x) {
   return s.str();
 }
 
+// yaml-cpp keeps both entries of a repeated key and a lookup finds the first: the second,
+// which a reader of the file takes for the value in force, would be silently ignored.
+void refuse_duplicate_keys(const std::string& path, const YAML::Node& node, const std::string& key_path) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      refuse_duplicate_keys(path, node[i], key_path + "[" + std::to_string(i) + "]");
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, YAML::Mark> seen;
+  for (const auto& kv : node) {
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : yaml_describe(kv.first);
+    const std::string child = key_path.empty() ? key : key_path + "." + key;
+    if (const auto [first, fresh] = seen.emplace(key, kv.first.Mark()); !fresh)
+      throw ConfigError(yaml_origin(path, kv.first) + ": " + child + ": duplicate key (first at " +
+                        std::to_string(first->second.line + 1) + ":" + std::to_string(first->second.column + 1) +
+                        "), expected each key once in a mapping");
+    refuse_duplicate_keys(path, kv.second, child);
+  }
+}
+
+// A plain (untagged) scalar, or one tagged with `tag`: `!!str 5` is text, whatever it looks like.
+bool plain_or_tagged(const YAML::Node& node, const char* tag) {
+  return node.IsScalar() && (node.Tag() == "?" || node.Tag() == std::string("tag:yaml.org,2002:") + tag);
+}
+
+// Decimal digits, an optional sign, point and exponent: what strtod reads beyond that (hex
+// `0x10`, `inf`, `nan`, `infinity`) is not a number a config file writes.
+bool is_decimal_number(const std::string& s) {
+  std::size_t i = (!s.empty() && (s[0] == '+' || s[0] == '-')) ? 1 : 0;
+  std::size_t digits = 0;
+  while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++digits;
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i, ++digits;
+  }
+  if (digits == 0) return false;
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    const std::size_t exponent_start = i;
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i;
+    if (i == exponent_start) return false;
+  }
+  return i == s.size();
+}
+
 }  // namespace
+
+std::optional<std::int64_t> parse_integer_text(const std::string& s) {
+  std::size_t i = (!s.empty() && (s[0] == '+' || s[0] == '-')) ? 1 : 0;
+  if (i == s.size()) return std::nullopt;
+  for (std::size_t k = i; k < s.size(); ++k)
+    if (!std::isdigit(static_cast<unsigned char>(s[k]))) return std::nullopt;
+  errno = 0;
+  char* end = nullptr;
+  const long long x = std::strtoll(s.c_str(), &end, 10);
+  if (errno == ERANGE || end != s.c_str() + s.size()) return std::nullopt;
+  return static_cast<std::int64_t>(x);
+}
 
 YAML::Node load_yaml_file(const std::string& path) {
   try {
-    return YAML::LoadFile(path);
+    YAML::Node root = YAML::LoadFile(path);
+    refuse_duplicate_keys(path, root, "");
+    return root;
   } catch (const YAML::BadFile&) {
     throw ConfigError(path + ": cannot open the file (expected a readable YAML file)");
   } catch (const YAML::ParserException& e) {
@@ -44,10 +107,10 @@ std::string yaml_describe(const YAML::Node& node) {
 }
 
 std::optional<double> yaml_as_number(const YAML::Node& node) {
-  // A quoted scalar is text, even if it looks like a number.
-  if (!node.IsScalar() || node.Tag() == "!") return std::nullopt;
+  // A quoted scalar (tag "!") is text, even if it looks like a number.
+  if (!plain_or_tagged(node, "float") && !plain_or_tagged(node, "int")) return std::nullopt;
   const std::string& s = node.Scalar();
-  if (s.empty()) return std::nullopt;
+  if (!is_decimal_number(s)) return std::nullopt;
   errno = 0;
   char* end = nullptr;
   const double x = std::strtod(s.c_str(), &end);
@@ -55,8 +118,13 @@ std::optional<double> yaml_as_number(const YAML::Node& node) {
   return x;
 }
 
+std::optional<std::int64_t> yaml_as_integer(const YAML::Node& node) {
+  if (!plain_or_tagged(node, "int")) return std::nullopt;
+  return parse_integer_text(node.Scalar());
+}
+
 std::optional<bool> yaml_as_flag(const YAML::Node& node) {
-  if (!node.IsScalar() || node.Tag() == "!") return std::nullopt;
+  if (!plain_or_tagged(node, "bool")) return std::nullopt;
   if (node.Scalar() == "true") return true;
   if (node.Scalar() == "false") return false;
   return std::nullopt;
@@ -112,10 +180,10 @@ double YamlMap::number(const std::string& key, double fallback, double min, doub
 std::int64_t YamlMap::integer(const std::string& key, std::int64_t min, std::int64_t max) {
   const std::string expected = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
   const YAML::Node v = take(key, expected);
-  const std::optional<double> x = yaml_as_number(v);
-  if (!x || std::floor(*x) != *x || *x < static_cast<double>(min) || *x > static_cast<double>(max))
-    fail(v, key, expected);
-  return static_cast<std::int64_t>(*x);
+  // Read as digits, never through a double: 2^53 + 1 would round, and a fraction would be cut.
+  const std::optional<std::int64_t> x = yaml_as_integer(v);
+  if (!x || *x < min || *x > max) fail(v, key, expected);
+  return *x;
 }
 
 std::int64_t YamlMap::integer(const std::string& key, std::int64_t fallback, std::int64_t min, std::int64_t max) {

@@ -14,7 +14,8 @@
 
 namespace purkinje::app {
 
-// Parses a file; a syntax error becomes a ConfigError naming file, line and column.
+// Parses a file; a syntax error or a key repeated in a mapping becomes a ConfigError naming
+// file, line and column.
 YAML::Node load_yaml_file(const std::string& path);
 
 // "file:line:col" of a node (1-based, as editors count).
@@ -68,7 +69,11 @@ class YamlMap {
 };
 
 // Scalar conversions shared by YamlMap and the controller-parameter reader.
+// A number is plain decimal (`0x10`, `!!str 5`, `.nan` are not); an integer is digits only.
 std::optional<double> yaml_as_number(const YAML::Node& node);
+std::optional<std::int64_t> yaml_as_integer(const YAML::Node& node);
 std::optional<bool> yaml_as_flag(const YAML::Node& node);
+// Optional sign and decimal digits, exact in an int64 (the command line's integers too).
+std::optional<std::int64_t> parse_integer_text(const std::string& text);
 
 }  // namespace purkinje::app

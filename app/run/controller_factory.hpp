@@ -3,6 +3,7 @@
 // const and free of shared state, so the control channel's thread may call it).
 #pragma once
 
+#include <map>
 #include <string>
 
 #include "config/task_config.hpp"
@@ -27,6 +28,11 @@ class ControllerFactory {
   // (the name as given when the task lists it, else the plugin's own). Throws ConfigError
   // with the loader's one line or the task's key the plugin does not take.
   LoadedController make(const std::string& name_or_path) const;
+
+  // Every `controllers.<name>` block names a controller of the run (`registered`: as the task
+  // names it -> the plugin's name), a plugin on the search path (for `ctl load`) or a .so file:
+  // a misspelled block would be ignored whole. Throws ConfigError naming the block.
+  void check_parameter_blocks(const std::map<std::string, std::string>& registered) const;
 
  private:
   const TaskConfig& task_;

@@ -4,10 +4,13 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "config/config_paths.hpp"
 #include "config/exit_code.hpp"
+#include "config/task_config.hpp"
+#include "config/yaml_reader.hpp"
 #include "run/run_task.hpp"
 
 namespace purkinje::app {
@@ -18,7 +21,8 @@ namespace {
 struct RunCommandLine {
   RunOptions run;
   std::string telemetry = "first-last";
-  std::uint64_t trials = 0, seed = 0;
+  std::uint64_t trials = 0;
+  std::string seed;  // text: CLI11 would wrap -1 to 2^64 - 1
   CLI::App* command = nullptr;
   CLI::Option* trials_option = nullptr;
   CLI::Option* seed_option = nullptr;
@@ -38,7 +42,15 @@ int check_and_run(RunCommandLine& c) {
     return 2;
   }
   if (*c.trials_option) c.run.trials = c.trials;
-  if (*c.seed_option) c.run.seed = c.seed;
+  if (*c.seed_option) {
+    const std::optional<std::int64_t> seed = parse_integer_text(c.seed);
+    if (!seed || *seed < 0 || *seed > kMaxSeed) {
+      std::fprintf(stderr, "purkinje: run: --seed: expected an integer in [0, %lld] written in digits, got '%s'\n",
+                   static_cast<long long>(kMaxSeed), c.seed.c_str());
+      return 2;
+    }
+    c.run.seed = static_cast<std::uint64_t>(*seed);
+  }
   c.run.telemetry = c.telemetry == "all"    ? TelemetryMode::kAll
                     : c.telemetry == "none" ? TelemetryMode::kNone
                                             : TelemetryMode::kFirstLast;

@@ -74,6 +74,7 @@ void TaskRun::register_controllers() {
     for (std::size_t i = 0; i < task.switches.size(); ++i)
       register_controller(task.switches[i].controller,
                           task.switches[i].origin + ": switches[" + std::to_string(i) + "].controller");
+    factory_.check_parameter_blocks(registered_);
     primary_ = manager_.find(registered_.at(in_.controller_name));
     const Status attached = loop_.set_controller(primary_);
     if (!attached) throw ConfigError(in_.controller_name + ": " + attached.message);

@@ -8,6 +8,7 @@
 
 #include "controller_fixture.hpp"
 #include "purkinje/cerebellar/cerebellar_controller.hpp"
+#include "purkinje/cerebellar/controller_settings.hpp"
 
 namespace {
 
@@ -159,6 +160,35 @@ TEST(CerebellarController, BadParametersNameTheField) {
   ControllerConfig f = small_config();
   f.params.set_text("weights_in", "/nonexistent/weights.bin");
   EXPECT_THROW(CerebellarController().configure(f), purkinje::WeightsFileError);
+}
+
+// A size is a count: 2.5 cells was cut to 2 before, and 1000 cells per side (720 M synapses,
+// 2.9 GB of weights at 10 fibres per variable) was accepted; the bound is 2^28 synapses.
+TEST(CerebellarController, FractionalOrHugeNetworkSizeIsRefusedNotCut) {
+  const auto message = [](const char* key, double value) {
+    ControllerConfig c = small_config();
+    c.params = ParameterSet("controllers.cerebellar");
+    c.params.set_numbers(key, {value}, "task.yaml:9:5");
+    try {
+      read_settings(c);
+    } catch (const ParameterError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message("cells_per_side", 2.5),
+            "task.yaml:9:5: controllers.cerebellar.cells_per_side: expected an integer in [1, 1000], got 2.500000");
+  EXPECT_EQ(message("mf_per_variable", 3.5),
+            "task.yaml:9:5: controllers.cerebellar.mf_per_variable: expected an integer in [1, 40], got 3.500000");
+  EXPECT_NE(message("cells_per_side", 1e12).find("cells_per_side: expected an integer in [1, 1000]"), std::string::npos);
+  // 6 joints x 10^4 granule cells x (6 x 2 x 1000) purkinje cells = 7.2e8 synapses > 2^28.
+  EXPECT_EQ(message("cells_per_side", 1000),
+            "controllers.cerebellar.cells_per_side: expected a network of at most 268435456 PF-PC synapses (1 GiB "
+            "of weights), got 720000000 (60000 granule x 12000 purkinje cells)");
+  EXPECT_NE(message("dcn_window_steps", 1.5).find("dcn_window_steps: expected an integer in [1, 100000]"),
+            std::string::npos);
+  // The paper's size and 4x its purkinje cells (144 M synapses) stay within the bound.
+  EXPECT_EQ(message("cells_per_side", 200), "");
 }
 
 TEST(CerebellarController, ActualVelocityFieldsWidenTheDesiredRangeByTheMargin) {

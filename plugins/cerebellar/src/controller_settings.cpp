@@ -8,6 +8,10 @@ namespace purkinje::cerebellar {
 namespace {
 
 constexpr double kBig = 1e9;
+// At most 2^28 PF-PC synapses (1 GiB of float weights, 7.5x the paper's 36 M): every checkpoint
+// writes, syncs and hashes the whole matrix (144 MB take ~1.6 s), and a controller board's
+// 2-4 GB must also hold the arm and the run.
+constexpr std::size_t kMaxSynapses = std::size_t{1} << 28;
 
 std::vector<double> first(std::vector<double> v, std::size_t n) {
   v.resize(n);
@@ -86,8 +90,13 @@ CerebellarSettings read_settings(const ControllerConfig& config) {
                                      " has " + std::to_string(config.effort_limit_nm[j]));
 
   s.shape.joints = n;
-  s.shape.mf_per_variable = static_cast<std::size_t>(p.number("mf_per_variable", 10, 1, 40));
-  s.shape.cells_per_side = static_cast<std::size_t>(p.number("cells_per_side", 50, 1, 1000));
+  s.shape.mf_per_variable = static_cast<std::size_t>(p.integer("mf_per_variable", 10, 1, 40));
+  s.shape.cells_per_side = static_cast<std::size_t>(p.integer("cells_per_side", 50, 1, 1000));
+  if (const std::size_t synapses = s.shape.gc_count() * s.shape.pc_count(); synapses > kMaxSynapses)
+    fail(p, "cells_per_side", "expected a network of at most " + std::to_string(kMaxSynapses) +
+                                  " PF-PC synapses (1 GiB of weights), got " + std::to_string(synapses) + " (" +
+                                  std::to_string(s.shape.gc_count()) + " granule x " +
+                                  std::to_string(s.shape.pc_count()) + " purkinje cells)");
 
   NetworkParams& net = s.network;
   const NetworkParams d;
@@ -117,7 +126,7 @@ CerebellarSettings read_settings(const ControllerConfig& config) {
   pl.ltd_dk_ms = p.number("ltd_dk_s", d.plasticity.ltd_dk_ms * 1e-3, 0.0, 10.0) * 1e3;
   pl.ltd_window_ms = p.number("ltd_window_s", d.plasticity.ltd_window_ms * 1e-3, 1e-6, 10.0) * 1e3;
   pl.ltd_history_capacity = static_cast<std::size_t>(
-      p.number("ltd_history_capacity", static_cast<double>(d.plasticity.ltd_history_capacity), 1, 1e8));
+      p.integer("ltd_history_capacity", static_cast<std::int64_t>(d.plasticity.ltd_history_capacity), 1, 100'000'000));
   if (!(pl.ltd_tau_ms > pl.ltd_dk_ms)) fail(p, "ltd_dk_s", "expected ltd_dk_s < ltd_tau_s");
   if (!(pl.ltd_window_ms > pl.ltd_dk_ms)) fail(p, "ltd_window_s", "expected ltd_window_s > ltd_dk_s");
 
@@ -126,13 +135,13 @@ CerebellarSettings read_settings(const ControllerConfig& config) {
   cf.rate_max_hz = p.number("cf_rate_max_hz", cf.rate_max_hz, cf.rate_min_hz, 1e3);
   cf.centre_min = p.number("cf_centre_min", cf.centre_min, 1e-12, kBig);
   cf.centre_max = p.number("cf_centre_max", cf.centre_max, cf.centre_min, kBig);
-  cf.burst_max = static_cast<int>(p.number("cf_burst_max", cf.burst_max, 1, 100));
+  cf.burst_max = static_cast<int>(p.integer("cf_burst_max", cf.burst_max, 1, 100));
 
   s.error_kp = p.numbers("error_kp", n, first({1.5, 2.0, 3.0, 2.0, 3.0, 3.0}, n), 0.0, kBig);
   s.error_kv = p.numbers("error_kv", n, first({1.5, 1.0, 3.0, 1.0, 3.0, 0.5}, n), 0.0, kBig);
   s.dcn_nm_per_spike =
       p.numbers("dcn_torque_nm_per_spike", n, first({0.75, 1.0, 0.375, 0.5, 0.05, 0.05}, n), 0.0, kBig);
-  s.dcn_window_steps = static_cast<std::size_t>(p.number("dcn_window_steps", 15, 1, 1e5));
+  s.dcn_window_steps = static_cast<std::size_t>(p.integer("dcn_window_steps", 15, 1, 100'000));
   s.afferent_delay_steps = delay_steps(p, "afferent_delay_s", 0.05, config.period_s);
   s.efferent_delay_steps = delay_steps(p, "efferent_delay_s", 0.05, config.period_s);
 

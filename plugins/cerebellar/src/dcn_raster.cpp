@@ -11,7 +11,7 @@
 namespace purkinje::cerebellar {
 
 DcnRaster::DcnRaster(const ParameterSet& p, std::size_t dcn_count) {
-  const std::size_t window = static_cast<std::size_t>(p.number("dcn_raster_window_steps", 1000, 1, 1e6));
+  const std::size_t window = static_cast<std::size_t>(p.integer("dcn_raster_window_steps", 1000, 1, 1'000'000));
   if (!p.has("dcn_raster_steps")) return;
   const std::vector<double> starts = p.numbers("dcn_raster_steps", kWindows, {}, 0, 1e15);
   for (double s : starts) starts_.push_back(static_cast<std::uint64_t>(s));

@@ -99,6 +99,65 @@ TEST(YamlReader, SyntaxErrorNamesFileAndLine) {
   EXPECT_NE(msg.find("YAML syntax error"), std::string::npos) << msg;
 }
 
+// yaml-cpp keeps both entries and a lookup finds the first: the one a reader of the file
+// takes for the value in force would be ignored.
+TEST(YamlReader, DuplicateKeyNamesBothLines) {
+  TempDir dir;
+  const std::string path = dir.write("dup.yaml", "a: 1\nnested:\n  gain: 1\n  list: [{x: 1, y: 2}]\n  gain: 5\n");
+  std::string msg;
+  try {
+    load_yaml_file(path);
+  } catch (const ConfigError& e) {
+    msg = e.what();
+  }
+  EXPECT_EQ(msg, path + ":5:3: nested.gain: duplicate key (first at 3:3), expected each key once in a mapping");
+  const std::string in_list = dir.write("dup_list.yaml", "list: [{x: 1, x: 2}]\n");
+  try {
+    load_yaml_file(in_list);
+    msg.clear();
+  } catch (const ConfigError& e) {
+    msg = e.what();
+  }
+  EXPECT_EQ(msg, in_list + ":1:15: list[0].x: duplicate key (first at 1:9), expected each key once in a mapping");
+}
+
+// strtod reads hex and `inf`; a tag says what the scalar is, whatever it looks like.
+TEST(YamlReader, HexAndStrTaggedScalarsAreNotNumbers) {
+  TempDir dir;
+  for (const std::string value : {"0x10", "!!str 16", "0x1p4", "infinity", "1e", "."}) {
+    const std::string path = dir.write("hex.yaml", "gain: " + value + "\n");
+    const std::string msg = error_of(path, [](YamlMap& m) { m.number("gain", -1e9, 1e9); });
+    EXPECT_NE(msg.find(path + ":1:7: gain: expected a number in [-1e+09, 1e+09]"), std::string::npos)
+        << value << ": " << msg;
+  }
+  const std::string flag = dir.write("flag.yaml", "on: !!str true\n");
+  EXPECT_NE(error_of(flag, [](YamlMap& m) { m.flag("on", false); }).find("on: expected true or false"),
+            std::string::npos);
+  const std::string ok = dir.write("ok.yaml", "a: -1.5e-3\nb: !!float 2\nc: .5\nd: 7.\n");
+  YamlMap root(load_yaml_file(ok), ok);
+  EXPECT_EQ(root.number("a", -1.0, 1.0), -1.5e-3);
+  EXPECT_EQ(root.number("b", 0.0, 10.0), 2.0);
+  EXPECT_EQ(root.number("c", 0.0, 10.0), 0.5);
+  EXPECT_EQ(root.number("d", 0.0, 10.0), 7.0);
+}
+
+// 2^53 + 1 has no double: read through one it rounds to 2^53 and passes a [0, 2^53] check.
+TEST(YamlReader, IntegerIsExactDigitsNeverRoundedOrCut) {
+  TempDir dir;
+  const std::int64_t max = std::int64_t{1} << 53;
+  for (const std::string value : {"9007199254740993", "1.5", "1e3", "0x10", "99999999999999999999", "!!str 5"}) {
+    const std::string path = dir.write("int.yaml", "seed: " + value + "\n");
+    const std::string msg = error_of(path, [&](YamlMap& m) { m.integer("seed", 0, max); });
+    EXPECT_EQ(msg, path + ":1:7: seed: expected an integer in [0, 9007199254740992], got '" +
+                       (value == "!!str 5" ? std::string("5") : value) + "'")
+        << value;
+  }
+  const std::string path = dir.write("int.yaml", "seed: 9007199254740992\nneg: -7\n");
+  YamlMap root(load_yaml_file(path), path);
+  EXPECT_EQ(root.integer("seed", 0, max), max);
+  EXPECT_EQ(root.integer("neg", -10, 10), -7);
+}
+
 TEST(YamlReader, OptionalValuesFallBackAndCountAsKnown) {
   TempDir dir;
   const std::string path = dir.write("ok.yaml", "flag: true\n");

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -128,6 +129,44 @@ TEST(Program, ParameterThePluginDoesNotTakeIsAnUnknownKey) {
   ASSERT_EQ(r.err_lines.size(), 1u) << joined(r.err_lines);
   EXPECT_NE(r.err_lines[0].find(task + ":"), std::string::npos) << r.err_lines[0];
   EXPECT_NE(r.err_lines[0].find("controllers.position.gain: unknown key"), std::string::npos) << r.err_lines[0];
+}
+
+// A block for a controller nobody runs (a typo of `cerebellar`) was ignored whole, with its keys.
+TEST(Program, ParameterBlockOfNoControllerIsRefused) {
+  TempDir dir;
+  std::string text = read_text(kSource + "/config/tasks/circle.yaml");
+  for (std::size_t at = text.find(" ../"); at != std::string::npos; at = text.find(" ../", at + 1))
+    text.replace(at + 1, 3, kSource + "/config/");
+  const std::string from = "  hold: {}";
+  text.replace(text.find(from), from.size(), "  hold: {}\n  cerebelar: {cells_per_side: 5}");
+  const std::string task = dir.write("typo.yaml", text);
+  const Result r = run("run '" + task + "' --controller position --trials 1 --out '" + (dir.path() / "run").string() + "'",
+                       dir);
+  EXPECT_EQ(r.exit_code, 2);
+  ASSERT_EQ(r.err_lines.size(), 1u) << joined(r.err_lines);
+  const std::size_t line = static_cast<std::size_t>(std::count(text.begin(), text.begin() + text.find("  cerebelar"), '\n')) + 1;
+  EXPECT_EQ(r.err_lines[0].rfind("purkinje: " + task + ":" + std::to_string(line) +
+                                     ":3: controllers.cerebelar: names no controller of this run and no plugin on the "
+                                     "search path, expected one of ",
+                                 0),
+            0u)
+      << r.err_lines[0];
+  EXPECT_NE(r.err_lines[0].find("cerebellar, "), std::string::npos) << r.err_lines[0];
+  EXPECT_FALSE(fs::exists(dir.path() / "run" / "trials.csv"));
+}
+
+// CLI11 reads `--seed -1` as 2^64 - 1 and a seed past 2^64 as 2^64 - 1: both ran, on another seed.
+TEST(Program, SeedOutOfRangeIsRefusedNotWrapped) {
+  TempDir dir;
+  for (const std::string seed : {"-1", "18446744073709551617", "9007199254740993"}) {
+    const Result r = run("run config/tasks/circle.yaml --controller position --trials 1 --seed=" + seed + " --out '" +
+                             (dir.path() / "run").string() + "'",
+                         dir);
+    EXPECT_EQ(r.exit_code, 2) << seed;
+    ASSERT_EQ(r.err_lines.size(), 1u) << joined(r.err_lines);
+    EXPECT_EQ(r.err_lines[0], "purkinje: run: --seed: expected an integer in [0, 9007199254740992] written in digits, got '" +
+                                  seed + "'");
+  }
 }
 
 TEST(Program, BenchCerebellumPrintsTheControllersCostAsJson) {

@@ -4,7 +4,9 @@
 // typo in a task file is an error naming file, line and key, never silently ignored.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <utility>
@@ -62,6 +64,19 @@ class ParameterSet {
     if (v->numbers.size() != 1) fail(key, *v, "a single number, got a list of " + std::to_string(v->numbers.size()));
     check_range(key, *v, v->numbers[0], min, max);
     return v->numbers[0];
+  }
+
+  // A whole number in [min, max] (|min|, |max| <= 2^53, exact as doubles); a fraction is refused,
+  // never cut; `fallback` when absent.
+  std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t min, std::int64_t max) const {
+    const Value* v = find(key, Kind::kNumbers, "an integer");
+    if (v == nullptr) return fallback;
+    const std::string expected = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+    if (v->numbers.size() != 1) fail(key, *v, expected + ", got a list of " + std::to_string(v->numbers.size()));
+    const double x = v->numbers[0];
+    if (!(x >= static_cast<double>(min) && x <= static_cast<double>(max)) || std::floor(x) != x)
+      fail(key, *v, expected + ", got " + std::to_string(x));
+    return static_cast<std::int64_t>(x);
   }
 
   // A list of exactly `count` numbers, each in [min, max]; `fallback` when absent.
