@@ -115,6 +115,7 @@ class RecordReader {
     if (value != "true" && value != "false") fail(line, key, "true or false, got '" + value + "'");
     return value == "true";
   }
+  bool has(const std::string& key) const { return values_.count(key) != 0; }
   std::size_t line_of(const std::string& key) const { return find(key).second; }
   [[noreturn]] void fail(std::size_t line, const std::string& key, const std::string& expected) const {
     throw CheckpointError(path_ + ":" + std::to_string(line) + ": " + key + ": expected " + expected);
@@ -192,6 +193,7 @@ void write_run_record(const std::string& run_dir, const RunRecord& r) {
   out.put("version", kCheckpointFormatVersion).put("task", r.task_path).put("task_fnv1a64", hex64(r.task_fnv));
   out.put("controller", r.controller).put("trials", r.trials).put("seed", r.seed).put("telemetry", r.telemetry);
   out.put("hal", r.hal).put("dds_config", r.dds_file).put("realtime", r.realtime ? "true" : "false");
+  for (const RunInputFile& f : r.inputs) out.put("input_" + f.role, hex64(f.fnv) + " " + f.path);
   write_file_atomically((fs::path(run_dir) / kRunRecordName).string(), out.sealed());
 }
 
@@ -212,6 +214,15 @@ RunRecord read_run_record(const std::string& run_dir) {
   if (r.hal != "sim" && r.hal != "dds") in.fail(in.line_of("hal"), "hal", "sim or dds, got '" + r.hal + "'");
   r.dds_file = in.text("dds_config");
   r.realtime = in.flag("realtime");
+  for (const char* role : kRunInputRoles) {
+    const std::string key = std::string("input_") + role;
+    if (!in.has(key)) continue;
+    const std::string value = in.text(key);
+    const std::size_t used = value.find_first_not_of("0123456789abcdef");
+    if (used != 16 || value.size() < 18 || value[16] != ' ')
+      in.fail(in.line_of(key), key, "16 hex digits, a space and a path, got '" + value + "'");
+    r.inputs.push_back({role, value.substr(17), std::stoull(value.substr(0, 16), nullptr, 16)});
+  }
   return r;
 }
 

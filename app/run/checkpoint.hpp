@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "purkinje/types/error.hpp"
 
@@ -27,6 +28,15 @@ void write_file_atomically(const std::string& path, const std::string& bytes);
 // fsyncs a file already written (e.g. by a plugin's save_state) and its folder.
 void sync_file_and_folder(const std::string& path);
 
+// A file the task names (the arm, its URDF, the trajectories), by role: a run resumed on
+// another arm or trajectory would splice two experiments into one trials.csv.
+inline constexpr const char* kRunInputRoles[] = {"arm", "urdf", "position", "velocity"};
+struct RunInputFile {
+  std::string role;  // arm | urdf | position | velocity
+  std::string path;  // absolute
+  std::uint64_t fnv = 0;
+};
+
 // How a run was started: what --resume needs to start it again the same way.
 struct RunRecord {
   std::string task_path;        // absolute
@@ -38,6 +48,7 @@ struct RunRecord {
   std::string hal;              // sim | dds
   std::string dds_file;
   bool realtime = false;
+  std::vector<RunInputFile> inputs;  // `input_<role> <fnv> <path>`; absent from older records
 };
 
 // Where a run stood at its last checkpoint.

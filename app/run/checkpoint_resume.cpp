@@ -1,5 +1,6 @@
 #include "run/checkpoint_resume.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -25,11 +26,41 @@ std::string telemetry_text(const RunOptions& o) {
   return to_string(o.telemetry);
 }
 
+std::vector<RunInputFile> input_files_of(const TaskConfig& task) {
+  std::vector<RunInputFile> files;
+  const std::pair<const char*, std::string> named[] = {
+      {"arm", task.arm_file}, {"urdf", task.arm.urdf_path}, {"position", task.position_path}, {"velocity", task.velocity_path}};
+  for (const auto& [role, path] : named)
+    if (!path.empty()) files.push_back({role, fs::absolute(path).string(), file_fnv1a64(path)});
+  return files;
+}
+
 }  // namespace
 
-RunRecord run_record_of(const RunOptions& options, const std::string& controller, std::uint64_t trials,
-                        std::uint64_t seed) {
+void check_inputs_unchanged(const ResumePoint& point, const TaskConfig& task, const std::string& run_dir) {
+  const std::vector<RunInputFile> now = input_files_of(task);
+  for (const RunInputFile& was : point.record.inputs) {
+    const auto same_role = [&](const RunInputFile& f) { return f.role == was.role; };
+    const auto it = std::find_if(now.begin(), now.end(), same_role);
+    if (it == now.end() || it->path != was.path)
+      throw CheckpointError("the task now names " + (it == now.end() ? std::string("no ") + was.role + " file"
+                                                                       : it->path) +
+                            " as its " + was.role + " file, the run in " + run_dir + " started with " + was.path +
+                            ": restore it, or start a new run");
+    if (it->fnv != was.fnv)
+      throw CheckpointError(was.path + ": the " + was.role + " file changed since the run in " + run_dir +
+                            " started (fnv1a64 " + hex64(it->fnv) + ", the run's " + hex64(was.fnv) +
+                            "): restore it, or start a new run");
+  }
+  if (point.record.inputs.empty())
+    std::fprintf(stderr, "purkinje: warning: --resume: %s/%s predates the arm and trajectory check: only the task "
+                 "file is known unchanged\n", run_dir.c_str(), kRunRecordName);
+}
+
+RunRecord run_record_of(const RunOptions& options, const TaskConfig& task, const std::string& controller,
+                        std::uint64_t trials, std::uint64_t seed) {
   RunRecord r;
+  r.inputs = input_files_of(task);
   r.task_path = fs::absolute(options.task_path).string();
   r.task_fnv = file_fnv1a64(options.task_path);
   r.controller = controller;
@@ -53,10 +84,14 @@ ResumePoint read_resume_point(const std::string& run_dir) {
   } catch (const std::runtime_error& e) {
     throw CheckpointError(std::string(e.what()) + " (the task of the run in " + run_dir + ")");
   }
-  if (task_fnv != p.record.task_fnv || p.progress.task_fnv != p.record.task_fnv)
+  if (task_fnv != p.record.task_fnv)
     throw CheckpointError(p.record.task_path + ": the task changed since the run in " + run_dir + " started (fnv1a64 " +
                           hex64(task_fnv) + ", the run's " + hex64(p.record.task_fnv) +
                           "): restore it, or start a new run");
+  if (p.progress.task_fnv != p.record.task_fnv)
+    throw CheckpointError(progress_path + ": task_fnv1a64 " + hex64(p.progress.task_fnv) + ", expected the run's " +
+                          hex64(p.record.task_fnv) + " (" + kRunRecordName +
+                          "): a checkpoint of another run's task; start a new run");
   if (p.progress.seed != p.record.seed)
     throw CheckpointError(progress_path + ": seed " + std::to_string(p.progress.seed) + ", expected the run's " +
                           std::to_string(p.record.seed));

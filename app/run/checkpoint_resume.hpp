@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "config/task_config.hpp"
 #include "purkinje/plugin_api/controller_interface.hpp"
 #include "run/checkpoint.hpp"
 #include "run/run_options.hpp"
@@ -21,10 +22,13 @@ struct ResumePoint {
 // Reads DIR's run record and last checkpoint and checks the task file is unchanged;
 // throws CheckpointError naming the file and what is wrong.
 ResumePoint read_resume_point(const std::string& run_dir);
+// After the task is loaded: the arm, URDF and trajectory files it names are those the run
+// started with (by path and FNV-1a 64). Throws CheckpointError naming the changed file.
+void check_inputs_unchanged(const ResumePoint& point, const TaskConfig& task, const std::string& run_dir);
 // The options the run was started with, in `run_dir`, keeping `requested`'s hooks.
 RunOptions resumed_options(const ResumePoint& point, const RunOptions& requested);
-RunRecord run_record_of(const RunOptions& options, const std::string& controller, std::uint64_t trials,
-                        std::uint64_t seed);
+RunRecord run_record_of(const RunOptions& options, const TaskConfig& task, const std::string& controller,
+                        std::uint64_t trials, std::uint64_t seed);
 
 // Loads the checkpoint's state into `controller` after checking its checksum, then saves it
 // again and compares: returns the state's FNV-1a 64, equal to the checkpoint's bit for bit.

@@ -35,6 +35,14 @@ RunInput read_run_input(const RunOptions& requested) {
   in.trajectory = make_trajectory(task.position_path, task.velocity_path, task.sample_period_s,
                                   task.samples_per_trial, task.segments);
   check_joint_limits(in.trajectory, task);
+  if (in.resume) {
+    try {
+      check_inputs_unchanged(*in.resume, task, requested.resume_dir);
+    } catch (CheckpointError& e) {
+      e.add_context("--resume");
+      throw;
+    }
+  }
   if (task.trials == 0) throw ConfigError("--trials: expected a positive number of trials, got 0");
   in.controller_name = o.controller.empty() ? task.controller : o.controller;
   in.segments = trial_segments(task.order, task.segments, task.trials, task.seed);

@@ -140,7 +140,7 @@ void TaskRun::open_outputs() {
   if (!folder_) hold_folder();
   task_fnv_ = in_.resume ? in_.resume->record.task_fnv : 0;
   if (!in_.resume) {
-    const RunRecord record = run_record_of(o, in_.controller_name, task.trials, task.seed);
+    const RunRecord record = run_record_of(o, task, in_.controller_name, task.trials, task.seed);
     write_run_record(out_dir_, record);
     task_fnv_ = record.task_fnv;
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <vector>
 #include <algorithm>
 #include <cstring>
@@ -130,6 +131,35 @@ TEST_F(WeightsFile, WrongNetworkSize) {
             "cerebellar weights file " + path_ +
                 ": network size joints=1 mf_per_variable=2 cells_per_side=2, expected joints=1 mf_per_variable=2 "
                 "cells_per_side=3");
+}
+
+// The checksum proves the bytes are those written, not that they are weights: a NaN spreads
+// through every purkinje cell its granule cell feeds at the first spike.
+TEST_F(WeightsFile, NonFiniteWeightsWithAValidChecksumAreRefused) {
+  for (const float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+    auto b = bytes();
+    std::memcpy(b.data() + 48 + 17 * 4, &bad, sizeof bad);  // weight 17: granule 17 / 4 PC = 4, purkinje 1
+    const std::uint64_t sum = purkinje::fnv1a64(b.data(), b.size() - 8);
+    std::memcpy(b.data() + b.size() - 8, &sum, sizeof sum);
+    write(b);
+    EXPECT_EQ(load_error(shape_), "cerebellar weights file " + path_ + ": not loaded: weight 17 (granule 4, purkinje 1) is " +
+                                      std::to_string(bad) + ", expected finite weights");
+  }
+}
+
+TEST_F(WeightsFile, NonFiniteWeightsAreNeverSaved) {
+  const auto before = bytes();
+  std::vector<float> w = weights_;
+  w[63] = -std::numeric_limits<float>::infinity();
+  try {
+    save_weights(path_, shape_, w, climbing_);
+    ADD_FAILURE() << "saved an infinite weight";
+  } catch (const purkinje::WeightsFileError& e) {
+    EXPECT_EQ(std::string(e.what()), "cerebellar weights file " + path_ +
+                                         ": not saved: weight 63 (granule 15, purkinje 3) is -inf, expected finite weights");
+  }
+  EXPECT_EQ(bytes(), before);  // the last good file stands
+  EXPECT_FALSE(std::filesystem::exists(path_ + ".tmp"));
 }
 
 TEST_F(WeightsFile, AFailedLoadLeavesTheWeightsUntouched) {

@@ -1,6 +1,8 @@
 #include "purkinje/cerebellar/weights_file.hpp"
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -29,6 +31,18 @@ std::span<const std::byte> bytes_of(const void* p, std::size_t n) { return {stat
   throw WeightsFileError("cerebellar weights file " + path + ": " + what);
 }
 
+// A NaN or infinite weight spreads through every purkinje cell it feeds on the first spike:
+// refused when saved and when loaded, whatever the checksum says.
+void check_finite(const std::string& path, const NetworkShape& shape, std::span<const float> weights,
+                  const char* when) {
+  const auto bad = std::find_if(weights.begin(), weights.end(), [](float w) { return !std::isfinite(w); });
+  if (bad == weights.end()) return;
+  const std::size_t i = static_cast<std::size_t>(bad - weights.begin());
+  fail(path, std::string(when) + ": weight " + std::to_string(i) + " (granule " + std::to_string(i / shape.pc_count()) +
+                 ", purkinje " + std::to_string(i % shape.pc_count()) + ") is " + std::to_string(*bad) +
+                 ", expected finite weights");
+}
+
 }  // namespace
 
 void save_weights(const std::string& path, const NetworkShape& shape, std::span<const float> weights,
@@ -39,6 +53,7 @@ void save_weights(const std::string& path, const NetworkShape& shape, std::span<
   if (climbing.burst_left.size() != shape.pc_count())
     fail(path, "climbing-fibre state of " + std::to_string(climbing.burst_left.size()) + " fibres for " +
                    std::to_string(shape.pc_count()) + " PC");
+  check_finite(path, shape, weights, "not saved");
   Header h{};
   std::memcpy(h.magic, kMagic, sizeof kMagic);
   h.version = kWeightsFileVersion;
@@ -109,6 +124,7 @@ ClimbingFibreState load_weights(const std::string& path, const NetworkShape& sha
     sum = fnv1a64(climbing.burst_left.data(), climbing.burst_left.size() * sizeof(std::int32_t), sum);
   }
   if (sum != stored) fail(path, "bad checksum (file corrupt)");
+  check_finite(path, shape, scratch, "not loaded");
   std::memcpy(weights.data(), scratch.data(), weights.size_bytes());
   return climbing;
 }

@@ -288,6 +288,54 @@ TEST_F(BadCheckpoint, TaskChangedSince) {
                                 "): restore it, or start a new run");
 }
 
+// A checkpoint whose task hash is not its run record's: the message gave the file's hash and
+// the record's, which are then equal, and called it a changed task.
+TEST_F(BadCheckpoint, ProgressOfAnotherTaskNamesBothHashes) {
+  const std::string run_fnv = value_of(read_text(out_ / "run-record.txt"), "task_fnv1a64");
+  const std::string other = run_fnv == "0123456789abcdef" ? "fedcba9876543210" : "0123456789abcdef";
+  const std::string body = body_of(read_text(progress_));
+  write_bytes(progress_, sealed(std::regex_replace(body, std::regex("task_fnv1a64 [0-9a-f]+"), "task_fnv1a64 " + other)));
+  EXPECT_EQ(resume_error(), "purkinje: --resume: " + progress_.string() + ": task_fnv1a64 " + other +
+                                ", expected the run's " + run_fnv +
+                                " (run-record.txt): a checkpoint of another run's task; start a new run");
+}
+
+// The task file alone was hashed: a run resumed on an edited arm or trajectory file spliced
+// two experiments into one trials.csv. The task here names copies of both, edited after the kill.
+class ChangedInput : public Resume {
+ protected:
+  void SetUp() override {
+    out_ = dir_.path() / "run";
+    const std::string trajectory = "horizontalCircle_1000samples_2seconds_r12_position.txt";
+    position_ = dir_.write(trajectory, read_text(kSource + "/config/trajectories/" + trajectory));
+    arm_ = dir_.write("arm.yaml", std::regex_replace(read_text(kSource + "/config/arm/baxter_left.yaml"),
+                                                     std::regex(R"(urdf: \.\./)"), "urdf: " + kSource + "/config/"));
+    std::string text = task_yaml(5);
+    text = std::regex_replace(text, std::regex("\narm: [^\n]*"), "\narm: " + arm_);
+    text = std::regex_replace(text, std::regex("position: [^\n]*_position\\.txt"), "position: " + position_);
+    task_ = dir_.write("task.yaml", text);
+    ASSERT_NO_FATAL_FAILURE(start_and_kill(SIGTERM));
+  }
+  std::string position_, arm_;
+};
+
+TEST_F(ChangedInput, AnArmOrTrajectoryFileChangedSinceTheRunStartedIsRefused) {
+  const std::string record = read_text(out_ / "run-record.txt");
+  const std::string position = read_text(position_);
+  const std::string edited = position.substr(0, position.size() - 2) + "8\n";  // the last sample's w2, 1e-10 rad
+  write_bytes(position_, edited);
+  EXPECT_EQ(resume_error(), "purkinje: --resume: " + position_ + ": the position file changed since the run in " +
+                                out_.string() + " started (fnv1a64 " + hex64(fnv1a64(edited)) + ", the run's " +
+                                value_of(record, "input_position").substr(0, 16) + "): restore it, or start a new run");
+  write_bytes(position_, position);
+  const std::string arm = read_text(arm_);
+  std::ofstream(arm_, std::ios::app) << "# edited\n";
+  EXPECT_EQ(resume_error(), "purkinje: --resume: " + arm_ + ": the arm file changed since the run in " + out_.string() +
+                                " started (fnv1a64 " + hex64(fnv1a64(arm + "# edited\n")) + ", the run's " +
+                                value_of(record, "input_arm").substr(0, 16) + "): restore it, or start a new run");
+  EXPECT_EQ(value_of(record, "input_urdf").substr(17), kSource + "/config/baxter/baxter.urdf");
+}
+
 TEST(CheckpointKey, ABadValueNamesFileLineAndTheExpectedForm) {
   TempDir dir;
   const std::string task = dir.write("task.yaml", std::regex_replace(task_yaml(5), std::regex("every_trials: 2"),
