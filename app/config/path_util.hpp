@@ -19,4 +19,17 @@ inline bool is_existing_file(const std::string& path) {
   return std::filesystem::is_regular_file(path, ec);
 }
 
+// A name that becomes part of a file name and a CSV cell (a task's, a controller's): letters,
+// digits, `_`, `-`, `.`, not starting with `.` or `-`, at most 64 characters. A comma or a line
+// break would split trials.csv's row, a `/` or `..` would write outside runs/.
+inline constexpr const char* kSafeNameForm =
+    "1 to 64 letters, digits, '_', '-' or '.', not starting with '.' or '-'";
+inline bool is_safe_name(const std::string& name) {
+  if (name.empty() || name.size() > 64 || name[0] == '.' || name[0] == '-') return false;
+  for (const char c : name)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.'))
+      return false;
+  return true;
+}
+
 }  // namespace purkinje::app

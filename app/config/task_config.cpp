@@ -253,7 +253,12 @@ TaskConfig load_task(const std::string& path) {
   TaskConfig task;
   task.file = path;
   YamlMap root(load_yaml_file(path), path);
+  const bool named = root.has("name");
   task.name = root.text("name", std::filesystem::path(path).stem().string());
+  if (!is_safe_name(task.name))
+    throw ConfigError((named ? root.origin("name") : path) + ": name: expected " + kSafeNameForm + ", got '" +
+                      task.name + "'" + (named ? "" : " (the file's name, used when the task gives no name:)") +
+                      ": it names trials.csv's rows and the runs/ folder");
   task.arm_file = resolve_relative_to(path, root.text("arm"));
   if (!is_existing_file(task.arm_file))
     throw ConfigError(root.origin("arm") + ": arm: expected an existing arm configuration file, got '" +

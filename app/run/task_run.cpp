@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "config/exit_code.hpp"
+#include "config/path_util.hpp"
 #include "purkinje/types/error.hpp"
 #include "run/checkpoint.hpp"
 #include "run/interrupt.hpp"
@@ -129,7 +130,9 @@ void TaskRun::restore_state() {
 // The --out folder, locked before anything in it is touched, for as long as the run lives.
 void TaskRun::hold_folder() {
   const RunOptions& o = in_.options;
-  out_dir_ = o.out_dir.empty() ? "runs/" + in_.task.name + "-" + in_.controller_name + "-" + timestamp() : o.out_dir;
+  // The plugin's own name, not --controller's PATH.so: a path in a folder name leaves runs/.
+  const std::string controller = is_safe_name(primary_info_.name) ? primary_info_.name : "controller";
+  out_dir_ = o.out_dir.empty() ? "runs/" + in_.task.name + "-" + controller + "-" + timestamp() : o.out_dir;
   const FolderUse use = in_.resume ? FolderUse::kResume : o.replace ? FolderUse::kReplace : FolderUse::kFresh;
   folder_ = std::make_unique<RunFolder>(out_dir_, use);
 }

@@ -394,5 +394,26 @@ TEST(TaskConfigBadInput, ArmFileWithAUrdfNameTooLongForTheOsIsNamed) {
                                   "/" + name + "' (relative paths resolve against " + arm_path + "'s folder)");
 }
 
+// The name is trials.csv's second cell and part of the default runs/ folder: a comma or a line
+// break split the row (and resume then refused its own file), `../` wrote outside runs/.
+TEST(TaskConfigBadInput, ANameOutsideTheSafeCharactersIsRefused) {
+  TempDir dir;
+  for (const std::string name : {"\"a,b\"", "\"a\\nb\"", "../../escape", "a/b", ".hidden", "\"two words\""}) {
+    const std::string path = circle_with(dir, "name: circle", "name: " + name);
+    const std::string msg = load_error(path);
+    EXPECT_EQ(msg.rfind(path + ":" + std::to_string(line_of(path, "name: ")) + ":7: name: expected", 0), 0u)
+        << name << ": " << msg;
+    EXPECT_NE(msg.find("1 to 64 letters, digits, '_', '-' or '.', not starting with '.' or '-'"), std::string::npos)
+        << msg;
+  }
+  // No name: the file's; one that is not safe says to give a name.
+  std::string text = read_text(circle_with(dir, "name: circle\n", ""));
+  const std::string unnamed = dir.write("circle, copy.yaml", text);
+  EXPECT_EQ(load_error(unnamed), unnamed + ": name: expected 1 to 64 letters, digits, '_', '-' or '.', not starting "
+                                           "with '.' or '-', got 'circle, copy' (the file's name, used when the task "
+                                           "gives no name:): it names trials.csv's rows and the runs/ folder");
+  EXPECT_EQ(load_task(circle_with(dir, "name: circle", "name: circle_v2.1-b")).name, "circle_v2.1-b");
+}
+
 }  // namespace
 }  // namespace purkinje::app
