@@ -1,5 +1,7 @@
 #include "config/yaml_reader.hpp"
 
+#include "purkinje/types/regular_file.hpp"
+
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -81,6 +83,12 @@ std::optional<std::int64_t> parse_integer_text(const std::string& s) {
 }
 
 YAML::Node load_yaml_file(const std::string& path) {
+  std::uintmax_t size = 0;
+  if (const std::string what = not_a_regular_file(path, &size); !what.empty() && what != "missing")
+    throw ConfigError(path + ": expected a regular YAML file, got " + what);
+  if (size > kMaxYamlFileBytes)
+    throw ConfigError(path + ": " + std::to_string(size) + " bytes, expected a YAML file of at most " +
+                      std::to_string(kMaxYamlFileBytes) + " bytes");
   try {
     YAML::Node root = YAML::LoadFile(path);
     refuse_duplicate_keys(path, root, "");

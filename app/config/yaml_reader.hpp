@@ -14,8 +14,13 @@
 
 namespace purkinje::app {
 
+// The shipped files are under 10 kB; 1 MiB is far past any written or generated one, and
+// bounds the node tree yaml-cpp builds (tens of bytes per byte of text) before any check runs.
+inline constexpr std::uintmax_t kMaxYamlFileBytes = std::uintmax_t{1} << 20;
+
 // Parses a file; a syntax error or a key repeated in a mapping becomes a ConfigError naming
-// file, line and column.
+// file, line and column; so does a path that is not a regular file (a FIFO would block) or a
+// file past kMaxYamlFileBytes.
 YAML::Node load_yaml_file(const std::string& path);
 
 // "file:line:col" of a node (1-based, as editors count).

@@ -10,6 +10,7 @@
 
 #include "config/task_config.hpp"
 #include "purkinje/types/error.hpp"
+#include "purkinje/types/regular_file.hpp"
 #ifdef PURKINJE_WITH_SIM
 #include "purkinje/sim/urdf_chain.hpp"
 #endif
@@ -17,14 +18,22 @@
 namespace purkinje::app {
 
 std::vector<JointVector> load_joint_samples(const std::string& path, std::size_t columns, std::size_t min_samples,
-                                            std::vector<std::size_t>* line_numbers) {
+                                            std::vector<std::size_t>* line_numbers, std::size_t max_samples) {
+  if (const std::string what = not_a_regular_file(path); !what.empty() && what != "missing")
+    throw ConfigError(path + ": expected a regular text file of samples, got " + what);
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open the trajectory file (expected a readable text file)");
   std::vector<JointVector> rows;
   std::string line;
   std::size_t line_no = 0;
-  while (std::getline(in, line)) {
+  // The task's samples and no more (lines past the last segment are not part of it), each line
+  // bounded: a file of 10^7 lines, or one line without end, is never held whole.
+  while (rows.size() < max_samples && std::getline(in, line)) {
     ++line_no;
+    if (line.size() > kMaxSampleLineBytes)
+      throw ConfigError(path + ":" + std::to_string(line_no) + ": a line of " + std::to_string(line.size()) +
+                        " bytes, expected at most " + std::to_string(kMaxSampleLineBytes) + " (one sample: " +
+                        std::to_string(columns) + " numbers)");
     std::istringstream words(line);
     std::string word;
     JointVector row{};
@@ -75,14 +84,14 @@ Trajectory make_trajectory(const std::string& position_path, const std::string& 
                            double sample_period_s, std::size_t samples_per_segment, std::size_t segments) {
   const std::size_t needed = samples_per_segment * segments;
   std::vector<std::size_t> lines;
-  std::vector<JointVector> q = load_joint_samples(position_path, kArmDof, needed, &lines);
+  std::vector<JointVector> q = load_joint_samples(position_path, kArmDof, needed, &lines, needed);
   q.resize(needed);  // extra lines past the last segment are not part of the task
   lines.resize(needed);
   std::vector<JointVector> qd;
   if (velocity_path.empty()) {
     qd = differentiate(q, samples_per_segment, sample_period_s, kArmDof);
   } else {
-    qd = load_joint_samples(velocity_path, kArmDof, needed);
+    qd = load_joint_samples(velocity_path, kArmDof, needed, nullptr, needed);
     qd.resize(needed);
   }
   const std::vector<JointVector> qdd = differentiate(qd, samples_per_segment, sample_period_s, kArmDof);

@@ -18,11 +18,20 @@ inline constexpr std::size_t kMaeJoints = 6;
 
 struct TaskConfig;
 
-// Whitespace-separated numbers, exactly `columns` per line; blank lines are skipped.
-// Throws ConfigError naming the file and line on a wrong column count, a non-number,
-// NaN/Inf, or fewer than `min_samples` lines. `line_numbers`, if given, gets each row's line.
+// A line of one sample: 7 numbers of at most 25 characters each and their blanks fit 200 bytes;
+// 4096 leaves room for any spacing while bounding what one line can make the reader hold.
+inline constexpr std::size_t kMaxSampleLineBytes = 4096;
+// Samples read when the caller names no count: the task's largest trial (samples_per_trial).
+inline constexpr std::size_t kMaxJointSamples = 1'000'000;
+
+// Whitespace-separated numbers, exactly `columns` per line; blank lines are skipped; reading
+// stops after `max_samples` rows. Throws ConfigError naming the file and line on a wrong column
+// count, a non-number, NaN/Inf, a line past kMaxSampleLineBytes, fewer than `min_samples`
+// lines, or a path that is not a regular file (a FIFO would block, a device never end).
+// `line_numbers`, if given, gets each row's line.
 std::vector<JointVector> load_joint_samples(const std::string& path, std::size_t columns, std::size_t min_samples,
-                                            std::vector<std::size_t>* line_numbers = nullptr);
+                                            std::vector<std::size_t>* line_numbers = nullptr,
+                                            std::size_t max_samples = kMaxJointSamples);
 
 struct Trajectory {
   std::size_t dof = kArmDof;

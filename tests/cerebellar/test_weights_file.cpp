@@ -8,6 +8,7 @@
 #include <vector>
 #include <algorithm>
 #include <cstring>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "controller_fixture.hpp"
@@ -77,6 +78,13 @@ TEST_F(WeightsFile, VersionOneLoadsWithoutAClimbingFibreState) {
   std::vector<float> back(weights_.size(), -1.0f);
   EXPECT_TRUE(load_weights(path_, shape_, back).burst_left.empty());
   EXPECT_EQ(back, weights_);
+}
+
+// Opening a FIFO for reading waits for a writer: a `weights_in:` FIFO hung the configure.
+TEST_F(WeightsFile, AFifoIsRefusedWithoutOpeningIt) {
+  std::filesystem::remove(path_);
+  ASSERT_EQ(::mkfifo(path_.c_str(), 0600), 0);
+  EXPECT_EQ(load_error(shape_), "cerebellar weights file " + path_ + ": expected a regular file, got a FIFO (named pipe)");
 }
 
 // Every message names the file and says what is wrong, exactly.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "purkinje/types/fnv1a64.hpp"
+#include "purkinje/types/regular_file.hpp"
 
 namespace purkinje::cerebellar {
 namespace {
@@ -83,6 +84,8 @@ void save_weights(const std::string& path, const NetworkShape& shape, std::span<
 }
 
 ClimbingFibreState load_weights(const std::string& path, const NetworkShape& shape, std::span<float> weights) {
+  if (const std::string what = not_a_regular_file(path); !what.empty() && what != "missing")
+    fail(path, "expected a regular file, got " + what);
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) fail(path, "cannot open for reading");
   const auto size = static_cast<std::size_t>(in.tellg());

@@ -1,6 +1,7 @@
 #include "config/yaml_reader.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <string>
 
@@ -156,6 +157,27 @@ TEST(YamlReader, IntegerIsExactDigitsNeverRoundedOrCut) {
   YamlMap root(load_yaml_file(path), path);
   EXPECT_EQ(root.integer("seed", 0, max), max);
   EXPECT_EQ(root.integer("neg", -10, 10), -7);
+}
+
+// A task, arm or DDS file that is a FIFO blocked the program in yaml-cpp's open; a huge file
+// was parsed whole (its node tree many times its size) before the first check.
+TEST(YamlReader, AFifoOrAFileOverTheBoundIsRefusedBeforeParsing) {
+  TempDir dir;
+  const std::string fifo = (dir.path() / "task.yaml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto error = [](const std::string& path) {
+    try {
+      load_yaml_file(path);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error(fifo), fifo + ": expected a regular YAML file, got a FIFO (named pipe)");
+  EXPECT_EQ(error("/dev/zero"), "/dev/zero: expected a regular YAML file, got a device");
+  const std::string big = dir.write("big.yaml", "a: 1\n" + std::string(kMaxYamlFileBytes, '#'));
+  EXPECT_EQ(error(big), big + ": " + std::to_string(kMaxYamlFileBytes + 5) +
+                            " bytes, expected a YAML file of at most 1048576 bytes");
 }
 
 TEST(YamlReader, OptionalValuesFallBackAndCountAsKnown) {

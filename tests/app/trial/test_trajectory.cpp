@@ -1,6 +1,7 @@
 #include "trial/trajectory.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <numbers>
@@ -54,6 +55,28 @@ TEST(Trajectory, TooFewSamplesNamesTheCounts) {
 
 TEST(Trajectory, MissingFileIsNamed) {
   EXPECT_NE(load_error("/nonexistent/traj.txt").find("/nonexistent/traj.txt: cannot open"), std::string::npos);
+}
+
+// Opening a FIFO for reading waits for a writer: the run hung before any error. /dev/zero
+// (a device, no line breaks) grew one line until memory ran out.
+TEST(Trajectory, AFifoOrADeviceIsRefusedWithoutOpeningIt) {
+  TempDir dir;
+  const std::string fifo = (dir.path() / "fifo.txt").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(load_error(fifo), fifo + ": expected a regular text file of samples, got a FIFO (named pipe)");
+  EXPECT_EQ(load_error("/dev/zero"), "/dev/zero: expected a regular text file of samples, got a device");
+}
+
+// The reader holds the task's samples and one bounded line: rows past them are never read
+// (the bad last line here would be refused if it were), and a line past 4096 bytes is refused.
+TEST(Trajectory, ReadingStopsAtTheTasksSamplesAndALineIsBounded) {
+  TempDir dir;
+  std::string text;
+  for (int i = 0; i < 3; ++i) text += "1 2 3 4 5 6 7\n";
+  const std::string path = dir.write("t.txt", text + "not a sample\n");
+  EXPECT_EQ(load_joint_samples(path, kArmDof, 3, nullptr, 3).size(), 3u);
+  const std::string long_line = dir.write("long.txt", "1 2 3 4 5 6 7" + std::string(5000, ' ') + "\n");
+  EXPECT_EQ(load_error(long_line), long_line + ":1: a line of 5013 bytes, expected at most 4096 (one sample: 7 numbers)");
 }
 
 TEST(Trajectory, FiniteDifferencesOfASineMatchItsDerivative) {
