@@ -23,13 +23,11 @@ InterruptGuard::InterruptGuard(ControlLoop& loop) {
   struct sigaction sa {};
   sa.sa_handler = on_interrupt;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &previous_int_);
-  sigaction(SIGTERM, &sa, &previous_term_);
+  for (std::size_t i = 0; i < kInterruptSignals.size(); ++i) sigaction(kInterruptSignals[i], &sa, &previous_[i]);
 }
 
 InterruptGuard::~InterruptGuard() {
-  sigaction(SIGINT, &previous_int_, nullptr);
-  sigaction(SIGTERM, &previous_term_, nullptr);
+  for (std::size_t i = 0; i < kInterruptSignals.size(); ++i) sigaction(kInterruptSignals[i], &previous_[i], nullptr);
   g_loop.store(nullptr);
 }
 

@@ -31,7 +31,11 @@ void TaskRun::finish() {
                  static_cast<unsigned long long>(totals_.stale_ticks));
   if (hw_.over_dds()) record_dds(hw_.dds_file, hw_.cyclonedds_uri, *hw_.dds, totals_);
   totals_.telemetry_dropped = loop_.telemetry_dropped();
-  totals_.controller_state_saved = primary_->save_state((fs::path(out_dir_) / "controller_state.bin").string());
+  const fs::path state = fs::path(out_dir_) / "controller_state.bin";
+  totals_.controller_state_saved = primary_->save_state(state.string());
+  // A state file an earlier process left (a resumed run's first part) would contradict summary.json.
+  std::error_code ec;
+  if (!totals_.controller_state_saved) fs::remove(state, ec);
   write_summary();
   if (in_.options.hooks != nullptr) in_.options.hooks->finished(totals_);
   if (totals_.trials_completed > 0) plot();

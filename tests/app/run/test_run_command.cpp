@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <optional>
+#include <thread>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,11 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "child_process.hpp"
 #include "program_runner.hpp"
 #include "temp_dir.hpp"
 
 namespace {
 
+using purkinje::app::testing::ChildProcess;
 using purkinje::app::testing::joined;
 using purkinje::app::testing::lines_of;
 using purkinje::app::testing::read_text;
@@ -166,6 +172,33 @@ TEST(Program, SeedOutOfRangeIsRefusedNotWrapped) {
     ASSERT_EQ(r.err_lines.size(), 1u) << joined(r.err_lines);
     EXPECT_EQ(r.err_lines[0], "purkinje: run: --seed: expected an integer in [0, 9007199254740992] written in digits, got '" +
                                   seed + "'");
+  }
+}
+
+// Each of these ended the run by its default action: no summary.json, the trial's rows and the
+// socket left as they were. Handled as Ctrl-C is: the loop stops at its tick, the run is written up.
+TEST(Program, HangupQuitUsr1AndPipeEndTheRunWithItsSummary) {
+  TempDir dir;
+  for (const int sig : {SIGHUP, SIGQUIT, SIGUSR1, SIGPIPE}) {
+    const fs::path out = dir.path() / ("run-" + std::to_string(sig));
+    ChildProcess run(PURKINJE_PROGRAM,
+                     {"run", "config/tasks/circle.yaml", "--controller", "position", "--trials", "1000", "--telemetry",
+                      "none", "--out", out.string()},
+                     kSource, (dir.path() / "run.log").string());
+    ASSERT_TRUE(run.started());
+    // One trial scored (a header and a row) and the socket open: the run is under way.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (!(fs::exists(out / "control.sock") && lines_of(read_text(out / "trials.csv")).size() >= 2) &&
+           std::chrono::steady_clock::now() < deadline && !run.wait_exit(0.0))
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_TRUE(fs::exists(out / "control.sock")) << read_text(dir.path() / "run.log");
+    run.signal(sig);
+    const std::optional<int> code = run.wait_exit(120.0);
+    ASSERT_TRUE(code.has_value());
+    EXPECT_EQ(*code, 130) << "signal " << sig << ": " << read_text(dir.path() / "run.log");
+    const std::string summary = read_text(out / "summary.json");
+    EXPECT_NE(summary.find("\"interrupted\": true"), std::string::npos) << "signal " << sig << ": " << summary;
+    EXPECT_FALSE(fs::exists(out / "control.sock")) << "signal " << sig;
   }
 }
 

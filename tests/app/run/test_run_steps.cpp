@@ -140,6 +140,26 @@ TEST(RunSteps, AResumedRunGoesOnFromItsCheckpointWithTheSameRows) {
   EXPECT_NE(text_of(out / "summary.json").find("\"resumed_at_trial\": 2"), std::string::npos);
 }
 
+// A state file in the folder that this run did not write (here planted before the resume; a
+// run's earlier part, or its earlier controller) stayed beside a summary.json saying none was saved.
+TEST(RunSteps, AControllerStateTheRunDidNotSaveIsNotLeftInTheFolder) {
+  TempDir dir;
+  const fs::path out = dir.path() / "run";
+  EveryTwoTrials stop_after_three(3);
+  RunOptions first = hold_on_circle(5, out);
+  first.hooks = &stop_after_three;
+  ASSERT_EQ(run_steps(first), kExitOk);
+  std::ofstream(out / "controller_state.bin") << "an earlier controller's state";
+  EveryTwoTrials no_stop(99);
+  RunOptions again;
+  again.resume_dir = out.string();
+  again.hooks = &no_stop;
+  ASSERT_EQ(run_steps(again), kExitOk);
+  EXPECT_NE(text_of(out / "summary.json").find("\"controller_state_saved\": false"), std::string::npos)
+      << text_of(out / "summary.json");  // hold has no learned state
+  EXPECT_FALSE(fs::exists(out / "controller_state.bin"));
+}
+
 TEST(RunSteps, AControllerTheHalCannotRunIsAUsageErrorBeforeAnyFile) {
   TempDir dir;
   RunOptions o = hold_on_circle(1, dir.path() / "run");
