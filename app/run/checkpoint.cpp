@@ -176,6 +176,7 @@ void write_file_atomically(const std::string& path, const std::string& bytes) {
     if (n <= 0) {
       const std::string why = errno_text();
       ::close(fd);
+      ::unlink(tmp.c_str());  // no empty or torn temporary left beside the last good file
       throw ResourceError(tmp + ": write failed (disk full?): " + why);
     }
     written += static_cast<std::size_t>(n);
@@ -183,8 +184,15 @@ void write_file_atomically(const std::string& path, const std::string& bytes) {
   const int synced = ::fsync(fd);
   const std::string why = errno_text();
   ::close(fd);
-  if (synced != 0) throw ResourceError(tmp + ": fsync failed: " + why);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) throw ResourceError(path + ": cannot rename " + tmp + ": " + errno_text());
+  if (synced != 0) {
+    ::unlink(tmp.c_str());
+    throw ResourceError(tmp + ": fsync failed: " + why);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string rename_why = errno_text();
+    ::unlink(tmp.c_str());
+    throw ResourceError(path + ": cannot rename " + tmp + ": " + rename_why);
+  }
   fsync_path(folder_of(path), O_RDONLY | O_DIRECTORY);
 }
 

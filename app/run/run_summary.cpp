@@ -173,6 +173,7 @@ void write_totals(JsonWriter& j, const TaskConfig& task, const TickStats& ticks,
   j.field("mae_aligned_last10_rad", mean_mae(totals.results, 10, false, true));
   j.field("overruns", totals.overruns).field("telemetry_mode", totals.telemetry_mode);
   j.field("telemetry_rows", totals.telemetry_rows).field("telemetry_dropped", totals.telemetry_dropped);
+  j.field("telemetry_error", totals.telemetry_error);
   j.field("tick_count", ticks.count()).field("tick_p50_us", ticks.percentile(50.0));
   j.field("tick_p99_us", ticks.percentile(99.0)).field("tick_p99_9_us", ticks.percentile(99.9));
   j.field("tick_max_us", ticks.max_us());

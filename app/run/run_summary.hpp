@@ -34,6 +34,7 @@ struct RunTotals {
   std::uint64_t overruns = 0;
   std::uint64_t telemetry_dropped = 0;
   std::uint64_t telemetry_rows = 0;
+  std::string telemetry_error;  // why telemetry.csv stopped (a full disk); empty: it did not
   std::string telemetry_mode;
   std::string clock;
   bool controller_state_saved = false;

@@ -57,6 +57,11 @@ void TaskRun::collect_telemetry() {
   if (!logger_) return;
   logger_->stop();
   totals_.telemetry_rows = logger_->rows_written();
+  totals_.telemetry_error = logger_->write_error();
+  if (!totals_.telemetry_error.empty())
+    std::fprintf(stderr, "purkinje: warning: %s: write failed (%s): it holds the first %llu rows, whole; the rest "
+                 "were dropped\n", logger_->path().c_str(), totals_.telemetry_error.c_str(),
+                 static_cast<unsigned long long>(totals_.telemetry_rows));
   if (!in_.resume) return;
   try {
     merge_resumed_telemetry(out_dir_, in_.resume->progress.ticks_done, tick_offset_, in_.task.sample_period_s);

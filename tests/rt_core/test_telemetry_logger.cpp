@@ -8,6 +8,12 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <chrono>
+#include <cerrno>
+#include <cstring>
+
+#include "../support/file_size_limit.hpp"
 #include <vector>
 
 #include "purkinje/services/telemetry_logger.hpp"
@@ -94,6 +100,45 @@ TEST_F(TelemetryLoggerTest, StopDrainsRowsPushedWhileRunning) {
   const auto lines = read_lines(path_);
   ASSERT_EQ(lines.size(), kRows + 1);
   EXPECT_EQ(split(lines.back())[0], std::to_string(kRows - 1));
+}
+
+// A full disk tore telemetry.csv mid-row and nobody was told. Now the failed flush is seen,
+// the file is cut back to its last whole flushed row and the error is kept for the run's warning.
+TEST_F(TelemetryLoggerTest, AWriteErrorCutsTheFileBackToWholeRowsAndIsReported) {
+  constexpr std::uint64_t kFirst = 100, kMore = 5000;
+  TelemetryLogger logger(*ring_, path_, {"a", "b"});
+  for (std::uint64_t t = 0; t < kFirst; ++t) ASSERT_TRUE(ring_->try_push(record(t)));
+  logger.start();
+  // The logger flushes every 500 ms: past that, the first rows are on disk, whole.
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  ASSERT_EQ(std::filesystem::file_size(path_), [&] {
+    std::uintmax_t n = 0;
+    for (const std::string& line : read_lines(path_)) n += line.size() + 1;
+    return n;
+  }());
+  {
+    // Room for a few more rows only (a row here is ~100 bytes): the next flush fails midway.
+    purkinje::testing::FileSizeLimit full(std::filesystem::file_size(path_) + 1000);
+    ASSERT_TRUE(full.ok());
+    for (std::uint64_t t = kFirst; t < kFirst + kMore;)
+      if (ring_->try_push(record(t))) ++t;
+    logger.stop();
+  }
+  EXPECT_EQ(logger.write_error(), std::strerror(EFBIG));
+  EXPECT_EQ(logger.rows_written(), kFirst);
+  const auto lines = read_lines(path_);
+  ASSERT_EQ(lines.size(), kFirst + 1);
+  EXPECT_EQ(split(lines.back()).size(), split(lines.front()).size());
+  EXPECT_EQ(split(lines.back())[0], std::to_string(kFirst - 1));
+}
+
+TEST_F(TelemetryLoggerTest, AFullDiskAtTheHeaderIsAResourceError) {
+  try {
+    TelemetryLogger logger(*ring_, "/dev/full", {"a"});
+    FAIL() << "no exception";
+  } catch (const purkinje::ResourceError& e) {
+    EXPECT_EQ(std::string(e.what()), "/dev/full: cannot write the telemetry CSV: " + std::string(std::strerror(ENOSPC)));
+  }
 }
 
 TEST_F(TelemetryLoggerTest, UnwritablePathIsNamed) {

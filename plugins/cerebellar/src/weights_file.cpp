@@ -76,7 +76,12 @@ void save_weights(const std::string& path, const NetworkShape& shape, std::span<
     for (const auto& part : parts)
       out.write(reinterpret_cast<const char*>(part.data()), static_cast<std::streamsize>(part.size()));
     out.write(reinterpret_cast<const char*>(&sum), sizeof sum);
-    if (!out.flush()) fail(path, "write failed (disk full?)");
+    if (!out.flush()) {
+      out.close();
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);  // no torn temporary beside the last good file
+      fail(path, "write failed (disk full?)");
+    }
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);

@@ -2,6 +2,9 @@
 
 #include "purkinje/types/error.hpp"
 
+#include <stdio_ext.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <charconv>
 #include <chrono>
@@ -48,13 +51,38 @@ TelemetryLogger::TelemetryLogger(TelemetryRing& ring, std::string csv_path, std:
     for (const auto& joint : joint_names_) header += std::string(",") + column + joint;
   header += ",cmd_mode\n";
   std::fputs(header.c_str(), file_);
+  flush();
+  if (failed_) throw ResourceError(csv_path_ + ": cannot write the telemetry CSV: " + write_error());
   line_.reserve(64 + joint_names_.size() * 7 * 26);
+}
+
+std::string TelemetryLogger::write_error() const { return failed_ ? std::strerror(error_) : std::string(); }
+
+void TelemetryLogger::flush() {
+  if (file_ == nullptr) return;
+  if (std::fflush(file_) != 0) return fail(errno);
+  flushed_bytes_ = std::ftell(file_);
+  flushed_rows_ = rows_.load(std::memory_order_relaxed);
+}
+
+// The bytes stdio still holds are dropped, not written after the cut: the file ends on a row.
+void TelemetryLogger::fail(int error) {
+  error_ = error;
+  failed_ = true;
+  __fpurge(file_);
+  if (::ftruncate(::fileno(file_), flushed_bytes_) != 0) {
+    // a device (/dev/full) or a file another process cut: nothing to cut back
+  }
+  std::fclose(file_);
+  file_ = nullptr;
+  rows_.store(flushed_rows_, std::memory_order_relaxed);
 }
 
 TelemetryLogger::~TelemetryLogger() {
   stop();
   if (file_ != nullptr) std::fclose(file_);
 }
+
 
 void TelemetryLogger::start() {
   if (thread_.joinable()) return;
@@ -69,7 +97,7 @@ void TelemetryLogger::stop() {
   }
   // Also catches rows pushed when the logger never started.
   drain();
-  if (file_ != nullptr) std::fflush(file_);
+  flush();
 }
 
 void TelemetryLogger::run() {
@@ -79,7 +107,7 @@ void TelemetryLogger::run() {
     const std::size_t rows = drain();
     const auto now = std::chrono::steady_clock::now();
     if (now - last_flush >= kFlushInterval) {
-      std::fflush(file_);
+      flush();
       last_flush = now;
     }
     // The drain after seeing the flag takes every row pushed before stop() was called.
@@ -91,10 +119,11 @@ void TelemetryLogger::run() {
 std::size_t TelemetryLogger::drain() {
   std::size_t rows = 0;
   while (ring_.try_pop(record_)) {
+    if (file_ == nullptr) continue;  // after a write error: dropped, the ring kept from filling
     write_row(record_);
+    if (file_ != nullptr) rows_.fetch_add(1, std::memory_order_relaxed);
     ++rows;
   }
-  if (rows != 0) rows_.fetch_add(rows, std::memory_order_relaxed);
   return rows;
 }
 
@@ -111,7 +140,7 @@ void TelemetryLogger::write_row(const TickRecord& r) {
     for (std::size_t j = 0; j < n; ++j) append(line_, (*column)[j]);
   line_ += to_string(r.command.mode);
   line_.push_back('\n');
-  std::fwrite(line_.data(), 1, line_.size(), file_);
+  if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size()) fail(errno);
 }
 
 }  // namespace purkinje

@@ -21,6 +21,8 @@
 #include "run/run_hardware.hpp"
 #include "run/run_input.hpp"
 #include "run/task_run.hpp"
+#include "file_size_limit.hpp"
+#include "run/checkpoint.hpp"
 #include "run_on_mock.hpp"
 #include "temp_dir.hpp"
 #include "trial/trajectory.hpp"
@@ -158,6 +160,20 @@ TEST(RunSteps, AControllerStateTheRunDidNotSaveIsNotLeftInTheFolder) {
   EXPECT_NE(text_of(out / "summary.json").find("\"controller_state_saved\": false"), std::string::npos)
       << text_of(out / "summary.json");  // hold has no learned state
   EXPECT_FALSE(fs::exists(out / "controller_state.bin"));
+}
+
+// A write that fails on a full disk left its 0-byte (or torn) temporary beside the last good file.
+TEST(RunSteps, AnAtomicWriteThatFailsLeavesNoTemporary) {
+  TempDir dir;
+  const fs::path record = dir.path() / "progress.txt";
+  std::ofstream(record) << "the last good record\n";
+  {
+    purkinje::testing::FileSizeLimit full(0);
+    ASSERT_TRUE(full.ok());
+    EXPECT_THROW(write_file_atomically(record.string(), std::string(4096, 'x')), ResourceError);
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "progress.txt.tmp"));
+  EXPECT_EQ(text_of(record), "the last good record\n");
 }
 
 TEST(RunSteps, AControllerTheHalCannotRunIsAUsageErrorBeforeAnyFile) {
