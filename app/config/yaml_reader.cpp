@@ -21,12 +21,20 @@ std::string format_number(double x) {
   return s.str();
 }
 
+// A 1 MiB file has at most ~500 k nodes of its own; past 10^6 its aliases are expanding (a
+// "billion laughs"), which the walk below would follow exponentially.
+constexpr std::size_t kMaxYamlNodes = 1'000'000;
+
 // yaml-cpp keeps both entries of a repeated key and a lookup finds the first: the second,
 // which a reader of the file takes for the value in force, would be silently ignored.
-void refuse_duplicate_keys(const std::string& path, const YAML::Node& node, const std::string& key_path) {
+void refuse_duplicate_keys(const std::string& path, const YAML::Node& node, const std::string& key_path,
+                           std::size_t& visited) {
+  if (++visited > kMaxYamlNodes)
+    throw ConfigError(path + ": more than " + std::to_string(kMaxYamlNodes) +
+                      " YAML nodes (aliases expanding?), expected a configuration file");
   if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i)
-      refuse_duplicate_keys(path, node[i], key_path + "[" + std::to_string(i) + "]");
+      refuse_duplicate_keys(path, node[i], key_path + "[" + std::to_string(i) + "]", visited);
     return;
   }
   if (!node.IsMap()) return;
@@ -38,7 +46,7 @@ void refuse_duplicate_keys(const std::string& path, const YAML::Node& node, cons
       throw ConfigError(yaml_origin(path, kv.first) + ": " + child + ": duplicate key (first at " +
                         std::to_string(first->second.line + 1) + ":" + std::to_string(first->second.column + 1) +
                         "), expected each key once in a mapping");
-    refuse_duplicate_keys(path, kv.second, child);
+    refuse_duplicate_keys(path, kv.second, child, visited);
   }
 }
 
@@ -91,7 +99,8 @@ YAML::Node load_yaml_file(const std::string& path) {
                       std::to_string(kMaxYamlFileBytes) + " bytes");
   try {
     YAML::Node root = YAML::LoadFile(path);
-    refuse_duplicate_keys(path, root, "");
+    std::size_t visited = 0;
+    refuse_duplicate_keys(path, root, "", visited);
     return root;
   } catch (const YAML::BadFile&) {
     throw ConfigError(path + ": cannot open the file (expected a readable YAML file)");

@@ -25,6 +25,16 @@ std::string error_of(const std::string& path, Read read) {
   return "";
 }
 
+// The ConfigError message of loading the file ("" if it loads).
+std::string load_error(const std::string& path) {
+  try {
+    load_yaml_file(path);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(YamlReader, UnknownKeyNamesFileLineKeyAndTheKnownKeys) {
   TempDir dir;
   const std::string path = dir.write("unknown.yaml", "count: 3\ncuont: 4\n");
@@ -90,12 +100,7 @@ TEST(YamlReader, ListOfWrongLengthNamesTheCount) {
 TEST(YamlReader, SyntaxErrorNamesFileAndLine) {
   TempDir dir;
   const std::string path = dir.write("syntax.yaml", "a: 1\nb: [1, 2\n");
-  std::string msg;
-  try {
-    load_yaml_file(path);
-  } catch (const ConfigError& e) {
-    msg = e.what();
-  }
+  const std::string msg = load_error(path);
   EXPECT_NE(msg.find(path + ":"), std::string::npos) << msg;
   EXPECT_NE(msg.find("YAML syntax error"), std::string::npos) << msg;
 }
@@ -105,21 +110,26 @@ TEST(YamlReader, SyntaxErrorNamesFileAndLine) {
 TEST(YamlReader, DuplicateKeyNamesBothLines) {
   TempDir dir;
   const std::string path = dir.write("dup.yaml", "a: 1\nnested:\n  gain: 1\n  list: [{x: 1, y: 2}]\n  gain: 5\n");
-  std::string msg;
-  try {
-    load_yaml_file(path);
-  } catch (const ConfigError& e) {
-    msg = e.what();
-  }
-  EXPECT_EQ(msg, path + ":5:3: nested.gain: duplicate key (first at 3:3), expected each key once in a mapping");
+  EXPECT_EQ(load_error(path),
+            path + ":5:3: nested.gain: duplicate key (first at 3:3), expected each key once in a mapping");
   const std::string in_list = dir.write("dup_list.yaml", "list: [{x: 1, x: 2}]\n");
-  try {
-    load_yaml_file(in_list);
-    msg.clear();
-  } catch (const ConfigError& e) {
-    msg = e.what();
+  EXPECT_EQ(load_error(in_list),
+            in_list + ":1:15: list[0].x: duplicate key (first at 1:9), expected each key once in a mapping");
+}
+
+// Nine levels of ten aliases each are 10^9 nodes to a walk that follows them: refused once
+// the walk passes 10^6, in well under a second.
+TEST(YamlReader, AliasesExpandingPastAMillionNodesAreRefused) {
+  TempDir dir;
+  std::string text = "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level <= 9; ++level) {
+    const std::string below = "*l" + std::to_string(level - 1);
+    text += "l" + std::to_string(level) + ": &l" + std::to_string(level) + " [";
+    for (int k = 0; k < 10; ++k) text += (k ? ", " : "") + below;
+    text += "]\n";
   }
-  EXPECT_EQ(msg, in_list + ":1:15: list[0].x: duplicate key (first at 1:9), expected each key once in a mapping");
+  const std::string path = dir.write("laughs.yaml", text);
+  EXPECT_EQ(load_error(path), path + ": more than 1000000 YAML nodes (aliases expanding?), expected a configuration file");
 }
 
 // strtod reads hex and `inf`; a tag says what the scalar is, whatever it looks like.
@@ -165,18 +175,10 @@ TEST(YamlReader, AFifoOrAFileOverTheBoundIsRefusedBeforeParsing) {
   TempDir dir;
   const std::string fifo = (dir.path() / "task.yaml").string();
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  const auto error = [](const std::string& path) {
-    try {
-      load_yaml_file(path);
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
-  EXPECT_EQ(error(fifo), fifo + ": expected a regular YAML file, got a FIFO (named pipe)");
-  EXPECT_EQ(error("/dev/zero"), "/dev/zero: expected a regular YAML file, got a device");
+  EXPECT_EQ(load_error(fifo), fifo + ": expected a regular YAML file, got a FIFO (named pipe)");
+  EXPECT_EQ(load_error("/dev/zero"), "/dev/zero: expected a regular YAML file, got a device");
   const std::string big = dir.write("big.yaml", "a: 1\n" + std::string(kMaxYamlFileBytes, '#'));
-  EXPECT_EQ(error(big), big + ": " + std::to_string(kMaxYamlFileBytes + 5) +
+  EXPECT_EQ(load_error(big), big + ": " + std::to_string(kMaxYamlFileBytes + 5) +
                             " bytes, expected a YAML file of at most 1048576 bytes");
 }
 

@@ -33,6 +33,14 @@ const std::string kSource = PURKINJE_SOURCE_DIR;
 
 Result run(const std::string& args, const TempDir& dir) { return purkinje::app::testing::run_program(args, dir); }
 
+// circle.yaml with its paths absolute, so a copy in a temp folder finds its files.
+std::string circle_with_absolute_paths() {
+  std::string text = read_text(kSource + "/config/tasks/circle.yaml");
+  for (std::size_t at = text.find(" ../"); at != std::string::npos; at = text.find(" ../", at + 1))
+    text.replace(at + 1, 3, kSource + "/config/");
+  return text;
+}
+
 TEST(Program, PluginsListsHoldWithItsAbiVersion) {
   TempDir dir;
   const Result r = run("plugins", dir);
@@ -100,9 +108,7 @@ TEST(Program, BadPluginNameIsOneLineAndFails) {
 
 TEST(Program, BadConfigIsOneLineNamingFileAndLineWithExitCode2) {
   TempDir dir;
-  std::string text = read_text(kSource + "/config/tasks/circle.yaml");
-  for (std::size_t at = text.find(" ../"); at != std::string::npos; at = text.find(" ../", at + 1))
-    text.replace(at + 1, 3, kSource + "/config/");
+  std::string text = circle_with_absolute_paths();
   const std::string from = "samples_per_trial: 1000";
   text.replace(text.find(from), from.size(), "samples_per_trial: 1000.5");
   const std::string task = dir.write("typo.yaml", text);
@@ -123,9 +129,7 @@ TEST(Program, BadConfigIsOneLineNamingFileAndLineWithExitCode2) {
 
 TEST(Program, ParameterThePluginDoesNotTakeIsAnUnknownKey) {
   TempDir dir;
-  std::string text = read_text(kSource + "/config/tasks/circle.yaml");
-  for (std::size_t at = text.find(" ../"); at != std::string::npos; at = text.find(" ../", at + 1))
-    text.replace(at + 1, 3, kSource + "/config/");
+  std::string text = circle_with_absolute_paths();
   const std::string from = "  position: {}";
   text.replace(text.find(from), from.size(), "  position: {gain: 2.0}");
   const std::string task = dir.write("param.yaml", text);
@@ -140,9 +144,7 @@ TEST(Program, ParameterThePluginDoesNotTakeIsAnUnknownKey) {
 // A block for a controller nobody runs (a typo of `cerebellar`) was ignored whole, with its keys.
 TEST(Program, ParameterBlockOfNoControllerIsRefused) {
   TempDir dir;
-  std::string text = read_text(kSource + "/config/tasks/circle.yaml");
-  for (std::size_t at = text.find(" ../"); at != std::string::npos; at = text.find(" ../", at + 1))
-    text.replace(at + 1, 3, kSource + "/config/");
+  std::string text = circle_with_absolute_paths();
   const std::string from = "  hold: {}";
   text.replace(text.find(from), from.size(), "  hold: {}\n  cerebelar: {cells_per_side: 5}");
   const std::string task = dir.write("typo.yaml", text);

@@ -110,20 +110,31 @@ TEST(RunSteps, ARunOnTheMockWritesItsTrialsScoredAgainstTheTrajectory) {
   EXPECT_FALSE(fs::exists(out / "control.sock"));  // the socket goes with the run
 }
 
-TEST(RunSteps, AResumedRunGoesOnFromItsCheckpointWithTheSameRows) {
-  TempDir dir;
-  const fs::path out = dir.path() / "run";
+// Five trials of hold on the circle, stopped as asked after trial 3 (a checkpoint every two):
+// a run to resume from its checkpoint after trial 2.
+void run_stopped_after_three(const fs::path& out) {
   EveryTwoTrials stop_after_three(3);
   RunOptions first = hold_on_circle(5, out);
   first.hooks = &stop_after_three;
   ASSERT_EQ(run_steps(first), kExitOk);  // stopped as asked, not interrupted
+}
+
+RunOptions resume_of(const fs::path& out, EveryTwoTrials& hooks) {
+  RunOptions again;
+  again.resume_dir = out.string();
+  again.hooks = &hooks;
+  return again;
+}
+
+TEST(RunSteps, AResumedRunGoesOnFromItsCheckpointWithTheSameRows) {
+  TempDir dir;
+  const fs::path out = dir.path() / "run";
+  ASSERT_NO_FATAL_FAILURE(run_stopped_after_three(out));
   const auto before = csv_rows(out / "trials.csv");
   ASSERT_EQ(before.size(), 4u);
 
   EveryTwoTrials no_stop(99);
-  RunOptions again;
-  again.resume_dir = out.string();
-  again.hooks = &no_stop;
+  const RunOptions again = resume_of(out, no_stop);
   const RunInput in = read_run_input(again);
   EXPECT_EQ(in.first_trial, 2u);  // the checkpoint after trial 2; trial 3 was not checkpointed
   EXPECT_EQ(in.task.trials, 5u);
@@ -147,16 +158,10 @@ TEST(RunSteps, AResumedRunGoesOnFromItsCheckpointWithTheSameRows) {
 TEST(RunSteps, AControllerStateTheRunDidNotSaveIsNotLeftInTheFolder) {
   TempDir dir;
   const fs::path out = dir.path() / "run";
-  EveryTwoTrials stop_after_three(3);
-  RunOptions first = hold_on_circle(5, out);
-  first.hooks = &stop_after_three;
-  ASSERT_EQ(run_steps(first), kExitOk);
+  ASSERT_NO_FATAL_FAILURE(run_stopped_after_three(out));
   std::ofstream(out / "controller_state.bin") << "an earlier controller's state";
   EveryTwoTrials no_stop(99);
-  RunOptions again;
-  again.resume_dir = out.string();
-  again.hooks = &no_stop;
-  ASSERT_EQ(run_steps(again), kExitOk);
+  ASSERT_EQ(run_steps(resume_of(out, no_stop)), kExitOk);
   EXPECT_NE(text_of(out / "summary.json").find("\"controller_state_saved\": false"), std::string::npos)
       << text_of(out / "summary.json");  // hold has no learned state
   EXPECT_FALSE(fs::exists(out / "controller_state.bin"));
