@@ -242,6 +242,7 @@ void read_controller_parameters(YamlMap& root, const std::string& path, TaskConf
   if (!controllers.IsMap()) root.fail(controllers, "controllers", "a mapping of controller name: {parameters}");
   for (const auto& kv : controllers) {
     const std::string name = kv.first.Scalar();
+    task.controller_origins.emplace(name, yaml_origin(path, kv.first));
     task.controllers.emplace(name, read_parameters(kv.second, path, "controllers." + name, task.controller_values[name]));
   }
 }
@@ -252,14 +253,19 @@ TaskConfig load_task(const std::string& path) {
   TaskConfig task;
   task.file = path;
   YamlMap root(load_yaml_file(path), path);
+  const bool named = root.has("name");
   task.name = root.text("name", std::filesystem::path(path).stem().string());
+  if (!is_safe_name(task.name))
+    throw ConfigError((named ? root.origin("name") : path) + ": name: expected " + kSafeNameForm + ", got '" +
+                      task.name + "'" + (named ? "" : " (the file's name, used when the task gives no name:)") +
+                      ": it names trials.csv's rows and the runs/ folder");
   task.arm_file = resolve_relative_to(path, root.text("arm"));
   if (!is_existing_file(task.arm_file))
     throw ConfigError(root.origin("arm") + ": arm: expected an existing arm configuration file, got '" +
                       task.arm_file + "'");
   read_trajectory(root, path, task);
   read_trials(root, task);
-  task.seed = static_cast<std::uint64_t>(root.integer("seed", 1234, 0, std::int64_t{1} << 53));
+  task.seed = static_cast<std::uint64_t>(root.integer("seed", 1234, 0, kMaxSeed));
   if (std::optional<YamlMap> metrics = root.optional_map("metrics")) {
     task.aligned_delay_s = metrics->number("aligned_delay_s", task.aligned_delay_s, 0.0, 1.0);
     metrics->reject_unknown_keys();

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "config/exit_code.hpp"
+#include "config/path_util.hpp"
 #include "purkinje/types/error.hpp"
 #include "run/checkpoint.hpp"
 #include "run/interrupt.hpp"
@@ -75,6 +76,7 @@ void TaskRun::register_controllers() {
     for (std::size_t i = 0; i < task.switches.size(); ++i)
       register_controller(task.switches[i].controller,
                           task.switches[i].origin + ": switches[" + std::to_string(i) + "].controller");
+    factory_.check_parameter_blocks(registered_);
     primary_ = manager_.find(registered_.at(in_.controller_name));
     const Status attached = loop_.set_controller(primary_);
     if (!attached) throw ConfigError(in_.controller_name + ": " + attached.message);
@@ -129,7 +131,9 @@ void TaskRun::restore_state() {
 // The --out folder, locked before anything in it is touched, for as long as the run lives.
 void TaskRun::hold_folder() {
   const RunOptions& o = in_.options;
-  out_dir_ = o.out_dir.empty() ? "runs/" + in_.task.name + "-" + in_.controller_name + "-" + timestamp() : o.out_dir;
+  // The plugin's own name, not --controller's PATH.so: a path in a folder name leaves runs/.
+  const std::string controller = is_safe_name(primary_info_.name) ? primary_info_.name : "controller";
+  out_dir_ = o.out_dir.empty() ? "runs/" + in_.task.name + "-" + controller + "-" + timestamp() : o.out_dir;
   const FolderUse use = in_.resume ? FolderUse::kResume : o.replace ? FolderUse::kReplace : FolderUse::kFresh;
   folder_ = std::make_unique<RunFolder>(out_dir_, use);
 }
@@ -140,7 +144,7 @@ void TaskRun::open_outputs() {
   if (!folder_) hold_folder();
   task_fnv_ = in_.resume ? in_.resume->record.task_fnv : 0;
   if (!in_.resume) {
-    const RunRecord record = run_record_of(o, in_.controller_name, task.trials, task.seed);
+    const RunRecord record = run_record_of(o, task, in_.controller_name, task.trials, task.seed);
     write_run_record(out_dir_, record);
     task_fnv_ = record.task_fnv;
   }

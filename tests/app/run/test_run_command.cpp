@@ -3,6 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <optional>
+#include <thread>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,11 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "child_process.hpp"
 #include "program_runner.hpp"
 #include "temp_dir.hpp"
 
 namespace {
 
+using purkinje::app::testing::ChildProcess;
 using purkinje::app::testing::joined;
 using purkinje::app::testing::lines_of;
 using purkinje::app::testing::read_text;
@@ -25,6 +32,14 @@ namespace fs = std::filesystem;
 const std::string kSource = PURKINJE_SOURCE_DIR;
 
 Result run(const std::string& args, const TempDir& dir) { return purkinje::app::testing::run_program(args, dir); }
+
+// circle.yaml with its paths absolute, so a copy in a temp folder finds its files.
+std::string circle_with_absolute_paths() {
+  std::string text = read_text(kSource + "/config/tasks/circle.yaml");
+  for (std::size_t at = text.find(" ../"); at != std::string::npos; at = text.find(" ../", at + 1))
+    text.replace(at + 1, 3, kSource + "/config/");
+  return text;
+}
 
 TEST(Program, PluginsListsHoldWithItsAbiVersion) {
   TempDir dir;
@@ -93,9 +108,7 @@ TEST(Program, BadPluginNameIsOneLineAndFails) {
 
 TEST(Program, BadConfigIsOneLineNamingFileAndLineWithExitCode2) {
   TempDir dir;
-  std::string text = read_text(kSource + "/config/tasks/circle.yaml");
-  for (std::size_t at = text.find(" ../"); at != std::string::npos; at = text.find(" ../", at + 1))
-    text.replace(at + 1, 3, kSource + "/config/");
+  std::string text = circle_with_absolute_paths();
   const std::string from = "samples_per_trial: 1000";
   text.replace(text.find(from), from.size(), "samples_per_trial: 1000.5");
   const std::string task = dir.write("typo.yaml", text);
@@ -116,9 +129,7 @@ TEST(Program, BadConfigIsOneLineNamingFileAndLineWithExitCode2) {
 
 TEST(Program, ParameterThePluginDoesNotTakeIsAnUnknownKey) {
   TempDir dir;
-  std::string text = read_text(kSource + "/config/tasks/circle.yaml");
-  for (std::size_t at = text.find(" ../"); at != std::string::npos; at = text.find(" ../", at + 1))
-    text.replace(at + 1, 3, kSource + "/config/");
+  std::string text = circle_with_absolute_paths();
   const std::string from = "  position: {}";
   text.replace(text.find(from), from.size(), "  position: {gain: 2.0}");
   const std::string task = dir.write("param.yaml", text);
@@ -128,6 +139,69 @@ TEST(Program, ParameterThePluginDoesNotTakeIsAnUnknownKey) {
   ASSERT_EQ(r.err_lines.size(), 1u) << joined(r.err_lines);
   EXPECT_NE(r.err_lines[0].find(task + ":"), std::string::npos) << r.err_lines[0];
   EXPECT_NE(r.err_lines[0].find("controllers.position.gain: unknown key"), std::string::npos) << r.err_lines[0];
+}
+
+// A block for a controller nobody runs (a typo of `cerebellar`) was ignored whole, with its keys.
+TEST(Program, ParameterBlockOfNoControllerIsRefused) {
+  TempDir dir;
+  std::string text = circle_with_absolute_paths();
+  const std::string from = "  hold: {}";
+  text.replace(text.find(from), from.size(), "  hold: {}\n  cerebelar: {cells_per_side: 5}");
+  const std::string task = dir.write("typo.yaml", text);
+  const Result r = run("run '" + task + "' --controller position --trials 1 --out '" + (dir.path() / "run").string() + "'",
+                       dir);
+  EXPECT_EQ(r.exit_code, 2);
+  ASSERT_EQ(r.err_lines.size(), 1u) << joined(r.err_lines);
+  const std::size_t line = static_cast<std::size_t>(std::count(text.begin(), text.begin() + text.find("  cerebelar"), '\n')) + 1;
+  EXPECT_EQ(r.err_lines[0].rfind("purkinje: " + task + ":" + std::to_string(line) +
+                                     ":3: controllers.cerebelar: names no controller of this run and no plugin on the "
+                                     "search path, expected one of ",
+                                 0),
+            0u)
+      << r.err_lines[0];
+  EXPECT_NE(r.err_lines[0].find("cerebellar, "), std::string::npos) << r.err_lines[0];
+  EXPECT_FALSE(fs::exists(dir.path() / "run" / "trials.csv"));
+}
+
+// CLI11 reads `--seed -1` as 2^64 - 1 and a seed past 2^64 as 2^64 - 1: both ran, on another seed.
+TEST(Program, SeedOutOfRangeIsRefusedNotWrapped) {
+  TempDir dir;
+  for (const std::string seed : {"-1", "18446744073709551617", "9007199254740993"}) {
+    const Result r = run("run config/tasks/circle.yaml --controller position --trials 1 --seed=" + seed + " --out '" +
+                             (dir.path() / "run").string() + "'",
+                         dir);
+    EXPECT_EQ(r.exit_code, 2) << seed;
+    ASSERT_EQ(r.err_lines.size(), 1u) << joined(r.err_lines);
+    EXPECT_EQ(r.err_lines[0], "purkinje: run: --seed: expected an integer in [0, 9007199254740992] written in digits, got '" +
+                                  seed + "'");
+  }
+}
+
+// Each of these ended the run by its default action: no summary.json, the trial's rows and the
+// socket left as they were. Handled as Ctrl-C is: the loop stops at its tick, the run is written up.
+TEST(Program, HangupQuitUsr1AndPipeEndTheRunWithItsSummary) {
+  TempDir dir;
+  for (const int sig : {SIGHUP, SIGQUIT, SIGUSR1, SIGPIPE}) {
+    const fs::path out = dir.path() / ("run-" + std::to_string(sig));
+    ChildProcess run(PURKINJE_PROGRAM,
+                     {"run", "config/tasks/circle.yaml", "--controller", "position", "--trials", "1000", "--telemetry",
+                      "none", "--out", out.string()},
+                     kSource, (dir.path() / "run.log").string());
+    ASSERT_TRUE(run.started());
+    // One trial scored (a header and a row) and the socket open: the run is under way.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (!(fs::exists(out / "control.sock") && lines_of(read_text(out / "trials.csv")).size() >= 2) &&
+           std::chrono::steady_clock::now() < deadline && !run.wait_exit(0.0))
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_TRUE(fs::exists(out / "control.sock")) << read_text(dir.path() / "run.log");
+    run.signal(sig);
+    const std::optional<int> code = run.wait_exit(120.0);
+    ASSERT_TRUE(code.has_value());
+    EXPECT_EQ(*code, 130) << "signal " << sig << ": " << read_text(dir.path() / "run.log");
+    const std::string summary = read_text(out / "summary.json");
+    EXPECT_NE(summary.find("\"interrupted\": true"), std::string::npos) << "signal " << sig << ": " << summary;
+    EXPECT_FALSE(fs::exists(out / "control.sock")) << "signal " << sig;
+  }
 }
 
 TEST(Program, BenchCerebellumPrintsTheControllersCostAsJson) {
