@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # A one-node Slurm cluster on this machine for the tests: munged, slurmctld and slurmd on
-# localhost, every file (configuration, key, state, logs, sockets) in DIR, run as the calling
-# user, on ports picked at random so clusters of other build trees can run beside it.
+# localhost, every file (configuration, key, state, logs) in DIR, run as the calling user, on
+# ports picked at random so clusters of other build trees can run beside it. The sockets (the
+# spool and munge's) live in a short folder under /tmp that DIR/runtime names: a Unix socket
+# path holds at most 108 bytes, which a deep build tree's DIR exceeds.
 #   tests/slurm/cluster.sh start DIR   writes DIR/slurm.conf, starts the daemons, waits for the node
 #   tests/slurm/cluster.sh stop DIR    stops the daemons DIR's pid files name
 # Without Slurm or munge installed, `start` writes DIR/skip with the reason and exits 0: the
@@ -24,12 +26,21 @@ stop() {
     for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     kill -9 "$pid" 2>/dev/null || true
   done
+  if [ -f "$dir/runtime" ]; then
+    rm -rf "$(cat "$dir/runtime")"
+    rm -f "$dir/runtime"
+  fi
 }
 
 start() {
+  [ ! -f "$dir/runtime" ] || rm -rf "$(cat "$dir/runtime")"
   rm -rf "$dir"
-  mkdir -p "$dir/state" "$dir/spool" "$dir/munge"
+  mkdir -p "$dir/state" "$dir/munge"
   chmod 700 "$dir/munge"
+  runtime=$(mktemp -d /tmp/purkinje-slurm.XXXXXX)
+  echo "$runtime" > "$dir/runtime"
+  mkdir -p "$runtime/spool" "$runtime/munge"
+  chmod 700 "$runtime/munge"
   for p in munged slurmctld slurmd sbatch squeue scancel sinfo; do
     if ! command -v "$p" >/dev/null 2>&1 && [ ! -x "/usr/sbin/$p" ]; then
       echo "Slurm is not installed ($p missing: scripts/install-deps.sh --test installs slurmctld, slurmd, slurm-client, munge)" > "$dir/skip"
@@ -43,7 +54,7 @@ start() {
   port=$((20000 + RANDOM % 20000))
   dd if=/dev/urandom of="$dir/munge/munge.key" bs=1024 count=1 status=none
   chmod 600 "$dir/munge/munge.key"
-  munged --force --socket="$dir/munge/munge.socket" --key-file="$dir/munge/munge.key" \
+  munged --force --socket="$runtime/munge/munge.socket" --key-file="$dir/munge/munge.key" \
     --log-file="$dir/munge/munged.log" --pid-file="$dir/munged.pid" --seed-file="$dir/munge/munged.seed"
   cat > "$dir/slurm.conf" <<CONF
 ClusterName=purkinje-test
@@ -53,10 +64,10 @@ SlurmdUser=$user
 SlurmctldPort=$port
 SlurmdPort=$((port + 1))
 AuthType=auth/munge
-AuthInfo=socket=$dir/munge/munge.socket
+AuthInfo=socket=$runtime/munge/munge.socket
 CredType=cred/munge
 StateSaveLocation=$dir/state
-SlurmdSpoolDir=$dir/spool
+SlurmdSpoolDir=$runtime/spool
 SlurmctldPidFile=$dir/slurmctld.pid
 SlurmdPidFile=$dir/slurmd.pid
 SlurmctldLogFile=$dir/slurmctld.log
