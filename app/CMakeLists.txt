@@ -53,6 +53,7 @@ add_library(purkinje_app_run STATIC
   run/run_trials.cpp
   run/run_wrap_up.cpp
   run/interrupt.cpp
+  run/memory_watchdog.cpp
   run/run_task.cpp
   run/run_cli.cpp
   run/controller_factory.cpp

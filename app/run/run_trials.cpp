@@ -10,6 +10,7 @@
 #include "purkinje/types/error.hpp"
 #include "run/checkpoint_resume.hpp"
 #include "run/interrupt.hpp"
+#include "run/memory_watchdog.hpp"
 #include "run/progress.hpp"
 #include "run/run_safety.hpp"
 #include "run/task_run.hpp"
@@ -72,9 +73,11 @@ void TaskRun::run_trials() {
   Progress progress(in_.task.trials);
   TrialPerturbations previous;
   const auto wall_start = std::chrono::steady_clock::now();
+  watchdog_ = std::make_unique<MemoryWatchdog>(loop_);
   for (std::uint64_t trial = in_.first_trial;
        trial < in_.task.trials && totals_.error.empty() && !totals_.interrupted; ++trial)
     if (!run_trial(trial, previous, progress)) break;
+  watchdog_.reset();
   totals_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   progress.finish();
   channel.reset();  // no request reaches the manager from here on
@@ -154,6 +157,10 @@ bool TaskRun::run_trial(std::uint64_t trial, TrialPerturbations& previous, Progr
     totals_.error = "trial " + std::to_string(trial) + ": " + status.message;
     return false;
   }
+  if (watchdog_->tripped()) {
+    record_memory_fault(trial);
+    return false;
+  }
   // A `ctl stop` after the trial's last tick lets it count; the loop's top then stops.
   if (interrupted() || loop_.ticks_done() - ticks_before < in_.task.samples_per_trial) {
     totals_.interrupted = true;  // the unfinished trial is not scored
@@ -166,6 +173,21 @@ bool TaskRun::run_trial(std::uint64_t trial, TrialPerturbations& previous, Progr
     return false;
   }
   return true;
+}
+
+// The watchdog e-stopped the loop: the run ends with the fault (the e-stop itself is recorded
+// with the others at the wrap-up).
+void TaskRun::record_memory_fault(std::uint64_t trial) {
+  constexpr double kMiB = 1024.0 * 1024.0;
+  char what[256];
+  std::snprintf(what, sizeof what,
+                "resident memory grew from %.0f MiB to %.0f MiB during the trials, past the %.0f MiB allowed: "
+                "a controller allocates on the RT path; the loop holds the arm",
+                static_cast<double>(watchdog_->baseline_bytes()) / kMiB,
+                static_cast<double>(watchdog_->tripped_at_bytes()) / kMiB,
+                static_cast<double>(watchdog_->limit_bytes()) / kMiB);
+  totals_.faults.push_back({trial, loop_.ticks_done(), "memory", "", kLoopHoldName, what});
+  totals_.error = "trial " + std::to_string(trial) + ": " + what;
 }
 
 // After a stale episode the loop holds the pose it found: back to the trial's start, then the

@@ -1,4 +1,5 @@
 // TaskRun::finish: what a run leaves behind once its trials are over.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -81,8 +82,11 @@ void TaskRun::record_estop() {
   std::string in_charge = in_.controller_name;  // the last switch or hand-over before it says who was
   for (const RunFault& e : totals_.events)
     if (e.tick <= totals_.estop_tick && !e.to.empty()) in_charge = e.to;
+  const bool by_watchdog = std::any_of(totals_.faults.begin(), totals_.faults.end(),
+                                       [](const RunFault& f) { return f.kind == "memory"; });
   const RunFault estop{totals_.estop_trial, totals_.estop_tick, "estop", in_charge, kLoopHoldName,
-                       "emergency stop from the control channel: the loop held the arm from then on"};
+                       by_watchdog ? "emergency stop by the memory watchdog: the loop held the arm from then on"
+                                   : "emergency stop from the control channel: the loop held the arm from then on"};
   totals_.faults.push_back(estop);
   totals_.events.push_back(estop);
   std::fprintf(stderr, "purkinje: emergency stop at trial %llu (tick %llu): the arm was held from then on\n",

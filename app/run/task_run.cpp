@@ -9,6 +9,7 @@
 #include "purkinje/types/error.hpp"
 #include "run/checkpoint.hpp"
 #include "run/interrupt.hpp"
+#include "run/memory_watchdog.hpp"
 #include "run/run_folder.hpp"
 #include "run/run_safety.hpp"
 #include "run/run_task.hpp"

@@ -37,6 +37,7 @@
 namespace purkinje::app {
 
 class InterruptGuard;
+class MemoryWatchdog;
 class Progress;
 class RunFolder;
 
@@ -86,6 +87,7 @@ class TaskRun {
   void move_to_start();
   bool reapproach_if_held(std::uint64_t trial);
   bool run_trial(std::uint64_t trial, TrialPerturbations& previous, Progress& progress);
+  void record_memory_fault(std::uint64_t trial);
   void begin_trial(std::uint64_t trial, TrialPerturbations& previous);
   void score_trial(std::uint64_t trial, std::uint64_t overruns_before, Progress& progress);
   void checkpoint(std::uint64_t trials_done);
@@ -119,6 +121,7 @@ class TaskRun {
   std::unique_ptr<TelemetryLogger> logger_;
   RtReport rt_;
   std::unique_ptr<InterruptGuard> interrupt_;  // from the trials to the end of the wrap-up
+  std::unique_ptr<MemoryWatchdog> watchdog_;   // while the trials run
   std::unique_ptr<LiveTopics> live_;           // over DDS with live topics: wraps observer_
   std::uint64_t overruns_at_start_ = 0;
   std::uint64_t ticks_at_start_ = 0;

@@ -68,6 +68,14 @@ target_link_libraries(purkinje_test_plugin_nan_torque PRIVATE purkinje::plugin_a
 set_target_properties(purkinje_test_plugin_nan_torque PROPERTIES
   OUTPUT_NAME nan_torque PREFIX "libpurkinje_" LIBRARY_OUTPUT_DIRECTORY ${app_test_plugin_dir}
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+# One that allocates 1 MiB per update (up to 512 MiB): the memory watchdog's test.
+add_library(purkinje_test_plugin_leaky MODULE leaky_plugin.cpp)
+target_link_libraries(purkinje_test_plugin_leaky PRIVATE purkinje::plugin_api)
+set_target_properties(purkinje_test_plugin_leaky PROPERTIES
+  OUTPUT_NAME leaky PREFIX "libpurkinje_" LIBRARY_OUTPUT_DIRECTORY ${app_test_plugin_dir}
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_compile_definitions(test_app_run_steps PRIVATE PURKINJE_TEST_APP_PLUGIN_DIR="${app_test_plugin_dir}")
+add_dependencies(test_app_run_steps purkinje_test_plugin_leaky)
 
 # `sim-robot` and `run --hal dds` as two processes over Cyclone on loopback, and the DDS
 # side's pieces. Each test has its own domain id; Cyclone is bound to lo.

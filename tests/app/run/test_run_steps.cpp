@@ -23,6 +23,7 @@
 #include "run/task_run.hpp"
 #include "file_size_limit.hpp"
 #include "run/checkpoint.hpp"
+#include "run/memory_watchdog.hpp"
 #include "run_on_mock.hpp"
 #include "temp_dir.hpp"
 #include "trial/trajectory.hpp"
@@ -108,6 +109,23 @@ TEST(RunSteps, ARunOnTheMockWritesItsTrialsScoredAgainstTheTrajectory) {
   EXPECT_EQ(csv_rows(out / "telemetry.csv").size(), 1 + 2 * t.samples_per_segment);
   EXPECT_TRUE(fs::exists(out / "run-record.txt"));
   EXPECT_FALSE(fs::exists(out / "control.sock"));  // the socket goes with the run
+}
+
+// A plugin that allocates 1 MiB per tick (against the contract): the memory watchdog e-stops the
+// loop once the process has grown past its bound (256 MiB over a test's small baseline), long
+// before the plugin's 512 MiB are spent; the run ends with exit 1 and both faults recorded.
+TEST(RunSteps, AControllerThatAllocatesEveryTickIsStoppedByTheMemoryWatchdog) {
+  TempDir dir;
+  const fs::path out = dir.path() / "run";
+  RunOptions o = hold_on_circle(3, out);
+  o.controller = std::string(PURKINJE_TEST_APP_PLUGIN_DIR) + "/libpurkinje_leaky.so";
+  EXPECT_EQ(run_steps(o), kExitFailure);
+  const std::string summary = text_of(out / "summary.json");
+  EXPECT_NE(summary.find("\"kind\": \"memory\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("past the 256 MiB allowed"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("emergency stop by the memory watchdog"), std::string::npos) << summary;
+  EXPECT_GE(memory_growth_limit_bytes(0), kMinMemoryGrowthBytes);
+  EXPECT_EQ(memory_growth_limit_bytes(1ull << 30), 1ull << 30);  // a large process may double
 }
 
 // Five trials of hold on the circle, stopped as asked after trial 3 (a checkpoint every two):
