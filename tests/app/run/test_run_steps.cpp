@@ -122,7 +122,8 @@ TEST(RunSteps, AControllerThatAllocatesEveryTickIsStoppedByTheMemoryWatchdog) {
   EXPECT_EQ(run_steps(o), kExitFailure);
   const std::string summary = text_of(out / "summary.json");
   EXPECT_NE(summary.find("\"kind\": \"memory\""), std::string::npos) << summary;
-  EXPECT_NE(summary.find("past the 256 MiB allowed"), std::string::npos) << summary;
+  // The bound is at least 256 MiB (more where the process starts larger, e.g. under a sanitizer).
+  EXPECT_NE(summary.find(" MiB allowed: a controller allocates on the RT path"), std::string::npos) << summary;
   EXPECT_NE(summary.find("emergency stop by the memory watchdog"), std::string::npos) << summary;
   EXPECT_GE(memory_growth_limit_bytes(0), kMinMemoryGrowthBytes);
   EXPECT_EQ(memory_growth_limit_bytes(1ull << 30), 1ull << 30);  // a large process may double
