@@ -49,10 +49,10 @@ inline ProgramResult run_program(const std::string& args, const TempDir& dir) {
   return r;
 }
 
-// One column of trials.csv, by header name, as numbers.
-inline std::vector<double> trials_column(const std::filesystem::path& trials_csv, const std::string& column) {
-  const std::vector<std::string> rows = lines_of(read_text(trials_csv));
-  std::vector<double> values;
+// One column of a CSV file (trials.csv, telemetry.csv), by header name, as text; empty when absent.
+inline std::vector<std::string> csv_column(const std::filesystem::path& csv, const std::string& column) {
+  const std::vector<std::string> rows = lines_of(read_text(csv));
+  std::vector<std::string> values;
   if (rows.empty()) return values;
   std::size_t index = 0;
   bool found = false;
@@ -70,8 +70,15 @@ inline std::vector<double> trials_column(const std::filesystem::path& trials_csv
     std::string cell;
     for (std::size_t c = 0; c <= index && std::getline(in, cell, ','); ++c) {
     }
-    values.push_back(std::stod(cell));
+    values.push_back(cell);
   }
+  return values;
+}
+
+// One column of trials.csv, by header name, as numbers.
+inline std::vector<double> trials_column(const std::filesystem::path& trials_csv, const std::string& column) {
+  std::vector<double> values;
+  for (const std::string& cell : csv_column(trials_csv, column)) values.push_back(std::stod(cell));
   return values;
 }
 

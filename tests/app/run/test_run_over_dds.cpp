@@ -33,6 +33,7 @@ using purkinje::app::testing::lines_of;
 using purkinje::app::testing::read_text;
 using purkinje::app::testing::TempDir;
 using purkinje::app::testing::trials_column;
+using purkinje::app::testing::csv_column;
 namespace fs = std::filesystem;
 using purkinje::app::testing::dds_config;
 using purkinje::app::testing::json_number;
@@ -291,30 +292,6 @@ TEST(DdsProgram, NoRobotOnTheDomainIsARecordedFault) {
   EXPECT_EQ(json_number(summary, "trials", "totals"), 0.0);
 }
 
-// Column `name` of a telemetry CSV, as text, one per row.
-std::vector<std::string> telemetry_column(const std::string& csv, const std::string& name) {
-  const std::vector<std::string> rows = lines_of(csv);
-  std::vector<std::string> out;
-  if (rows.empty()) return out;
-  std::istringstream header(rows[0]);
-  std::size_t index = 0;
-  bool found = false;
-  for (std::string cell; std::getline(header, cell, ','); ++index)
-    if (cell == name) {
-      found = true;
-      break;
-    }
-  if (!found) return out;
-  for (std::size_t r = 1; r < rows.size(); ++r) {
-    std::istringstream row(rows[r]);
-    std::string cell;
-    for (std::size_t c = 0; c <= index && std::getline(row, cell, ','); ++c) {
-    }
-    out.push_back(cell);
-  }
-  return out;
-}
-
 // A robot that offers only torque (`modes: [torque]`), its controller's output NaN after 0.2 s:
 // the loop's own hold takes over, not the `hold` plugin, and keeps the arm where the fault
 // found it. The suppression is fed (the controller carries gravity), so sim-robot adds none:
@@ -343,12 +320,12 @@ TEST(DdsProgram, OnATorqueOnlyRobotAFaultHandsTheArmToTheGravityCompensatedHold)
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[1].substr(rows[1].rfind(',') + 1), "non_finite>loop-hold") << rows[1];
 
-  const std::string telemetry = read_text(out / "telemetry.csv");
-  EXPECT_EQ(telemetry_column(telemetry, "cmd_mode").back(), "torque");
+  const fs::path telemetry = out / "telemetry.csv";
+  EXPECT_EQ(csv_column(telemetry, "cmd_mode").back(), "torque");
   purkinje::JointVector at_fault{}, at_end{};
   const char* joints[] = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
   for (std::size_t j = 0; j < 7; ++j) {
-    const std::vector<std::string> q = telemetry_column(telemetry, std::string("q_") + joints[j]);
+    const std::vector<std::string> q = csv_column(telemetry, std::string("q_") + joints[j]);
     ASSERT_GT(q.size(), faults[0].tick + 500) << "a second of telemetry after the fault";
     at_fault[j] = std::stod(q[faults[0].tick]);
     at_end[j] = std::stod(q.back());
