@@ -18,6 +18,18 @@
 namespace purkinje::app {
 namespace {
 
+// M_jj(q): at rest, tau(q, 0, e_j) - tau(q, 0, 0) is M's column j (gravity and the assist spring cancel).
+JointVector joint_inertia_kgm2(const sim::ArmModel& model, const JointVector& q) {
+  JointVector zero{}, m{};
+  const JointVector at_rest = model.inverse_dynamics_nm(q, zero, zero);
+  for (std::size_t j = 0; j < model.dof(); ++j) {
+    JointVector unit{};
+    unit[j] = 1.0;
+    m[j] = model.inverse_dynamics_nm(q, zero, unit)[j] - at_rest[j];
+  }
+  return m;
+}
+
 class SimbodyInProcessArm final : public InProcessArm {
  public:
   explicit SimbodyInProcessArm(const sim::ArmConfig& config) : arm_(config) {
@@ -88,16 +100,13 @@ class GravityHold final : public TorqueHold {
  public:
   GravityHold(const sim::ArmConfig& config, bool with_gravity)
       : model_(sim::load_arm_chain(config), config.s1_assist, sim::arm_friction(config)), with_gravity_(with_gravity) {
-    JointVector q_ref{}, zero{};
+    JointVector q_ref{};
     for (std::size_t j = 0; j < config.initial_position_rad.size() && j < kMaxJoints; ++j)
       q_ref[j] = config.initial_position_rad[j];
-    const JointVector at_rest = model_.inverse_dynamics_nm(q_ref, zero, zero);
+    const JointVector inertia_kgm2 = joint_inertia_kgm2(model_, q_ref);
     for (std::size_t j = 0; j < model_.dof(); ++j) {
       limit_nm_[j] = model_.chain().joints[j].effort_nm;
-      JointVector unit{};
-      unit[j] = 1.0;
-      const double inertia_kgm2 = model_.inverse_dynamics_nm(q_ref, zero, unit)[j] - at_rest[j];  // M_jj
-      kd_nms_per_rad_[j] = 2.0 * kDampingRatio * std::sqrt(kKpNmPerRad * std::max(inertia_kgm2, 0.0));
+      kd_nms_per_rad_[j] = 2.0 * kDampingRatio * std::sqrt(kKpNmPerRad * std::max(inertia_kgm2[j], 0.0));
     }
   }
 
@@ -148,17 +157,7 @@ JointDynamics make_joint_dynamics(const sim::ArmConfig& config) {
       sim::load_urdf_chain(config.urdf_path, config.base_link, config.joints), config.s1_assist);
   JointDynamics d;
   for (std::size_t j = 0; j < model->dof(); ++j) d.damping_nms_per_rad[j] = model->chain().joints[j].damping_nms_per_rad;
-  // At rest, tau(q, 0, e_j) - tau(q, 0, 0) is M's column j: gravity and the assist spring cancel.
-  d.inertia_kgm2 = [model](const JointVector& q) {
-    JointVector zero{}, m{};
-    const JointVector at_rest = model->inverse_dynamics_nm(q, zero, zero);
-    for (std::size_t j = 0; j < model->dof(); ++j) {
-      JointVector unit{};
-      unit[j] = 1.0;
-      m[j] = model->inverse_dynamics_nm(q, zero, unit)[j] - at_rest[j];
-    }
-    return m;
-  };
+  d.inertia_kgm2 = [model](const JointVector& q) { return joint_inertia_kgm2(*model, q); };
   return d;
 }
 
