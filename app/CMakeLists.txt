@@ -94,6 +94,7 @@ add_library(purkinje_app_experiment STATIC
   experiment/stage_progress.cpp
   experiment/slurm_runner.cpp
   experiment/sweep_file.cpp
+  experiment/stage_check.cpp
   experiment/sweep_plan.cpp
   experiment/sweep_report.cpp
   experiment/sweep_command.cpp)

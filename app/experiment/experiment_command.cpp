@@ -48,7 +48,9 @@ std::string this_program() {
 }  // namespace
 
 std::string executor_label(const ExecutorOptions& e) {
-  return e.executor == "slurm" ? "as a Slurm job array" : std::to_string(e.jobs) + " at a time";
+  if (e.executor != "slurm") return std::to_string(e.jobs) + " at a time";
+  const std::string memory = e.memory.empty() ? e.slurm.memory : e.memory;
+  return "as a Slurm job array" + (memory.empty() ? std::string() : ", --mem=" + memory + " per stage");
 }
 
 std::string executor_flags(const ExecutorOptions& e) {

@@ -72,6 +72,29 @@ pid_t spawn(const std::string& program, const std::vector<std::string>& args, co
   _exit(127);
 }
 
+// A stage stages.csv lacks (the command died before writing it): its own exit_code file, written
+// when it ended, tells whether it finished.
+StageOutcome outcome_in_stage_folder(const std::string& name, const std::string& out_dir) {
+  StageOutcome o{name, false, -1, "", "not run (no record in stages.csv)", 0.0};
+  std::ifstream in((fs::path(out_dir) / name / "exit_code").string());
+  std::string code;
+  double wall_s = 0.0;
+  if (in >> code >> wall_s && code == "0") {
+    o.ok = true;
+    o.exit_code = 0;
+    o.why.clear();
+    o.wall_s = wall_s;
+  }
+  return o;
+}
+
+void write_stage_exit_code(const std::string& stage_dir, const StageOutcome& o) {
+  const fs::path part = fs::path(stage_dir) / "exit_code.part";
+  std::ofstream(part.string()) << o.exit_code << ' ' << static_cast<long>(o.wall_s) << '\n';
+  std::error_code ignored;
+  fs::rename(part, fs::path(stage_dir) / "exit_code", ignored);
+}
+
 }  // namespace
 
 namespace {
@@ -164,6 +187,8 @@ class StageRunner {
                                      telemetry_argument(s)};
     const std::size_t slot = free_slot();
     const int cpu = jobs_ > 1 && !cpus_.empty() ? cpus_[slot % cpus_.size()] : -1;
+    std::error_code ignored;
+    fs::remove(fs::path(dirs_[i]) / "exit_code", ignored);
     const pid_t pid = spawn(program_, args, out_[i].log, cpu);
     started_[i] = std::chrono::steady_clock::now();
     if (pid < 0) {
@@ -188,6 +213,7 @@ class StageRunner {
     if (!o.ok)
       o.why = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
                                   : "exit code " + std::to_string(o.exit_code);
+    write_stage_exit_code(dirs_[i], o);
     finished_trials_ += trials_done(dirs_[i]);
     progress_->note("stage " + plan_.stages[i].name + (o.ok ? ": done" : ": FAILED (" + o.why + "), see " + o.log) +
                     " in " + std::to_string(static_cast<long>(o.wall_s)) + " s");
@@ -235,11 +261,13 @@ StopOnSignal::StopOnSignal() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, &old_int_);
   sigaction(SIGTERM, &sa, &old_term_);
+  sigaction(SIGHUP, &sa, &old_hup_);  // a login session that drops: stages.csv is still written
 }
 
 StopOnSignal::~StopOnSignal() {
   sigaction(SIGINT, &old_int_, nullptr);
   sigaction(SIGTERM, &old_term_, nullptr);
+  sigaction(SIGHUP, &old_hup_, nullptr);
 }
 
 bool StopOnSignal::requested() const { return g_stop != 0; }
@@ -290,7 +318,7 @@ std::vector<StageOutcome> finished_stages(const Plan& plan, const std::string& o
   std::vector<StageOutcome> out;
   for (const Stage& s : plan.stages) {
     auto it = recorded.find(s.name);
-    StageOutcome o = it != recorded.end() ? it->second : StageOutcome{s.name, false, -1, "", "not run (no record in stages.csv)", 0.0};
+    StageOutcome o = it != recorded.end() ? it->second : outcome_in_stage_folder(s.name, out_dir);
     o.log = (fs::path(out_dir) / s.name / "run.log").string();
     out.push_back(o);
   }

@@ -43,11 +43,12 @@ class StopOnSignal {
   bool requested() const;
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {}, old_term_ {}, old_hup_ {};
 };
 
 // <out>/stages.csv: each stage's outcome and the experiment's wall time, so --report-only can
-// rewrite the report later; finished_stages reads it back (a stage it lacks: not run).
+// rewrite the report later; finished_stages reads it back (a stage it lacks: the exit_code file
+// the stage left in its folder when it ended, else not run).
 void save_outcomes(const std::vector<StageOutcome>& outcomes, double wall_s, const std::string& out_dir);
 std::vector<StageOutcome> finished_stages(const Plan& plan, const std::string& out_dir);
 double recorded_wall_s(const std::string& out_dir);

@@ -22,6 +22,13 @@ std::string command_line(const SweepOptions& o) {
   return "purkinje experiment sweep " + o.sweep_file + " " + executor_flags(o.executor) + (o.resume ? " --resume" : "");
 }
 
+// sbatch --mem for a stage that makes `need` resident: half as much again for what the check does
+// not see (the run's rings and outputs, allocator slack), in whole MiB.
+std::string memory_request(std::uint64_t need_bytes) {
+  constexpr std::uint64_t kMiB = 1u << 20;
+  return std::to_string((need_bytes + need_bytes / 2 + kMiB - 1) / kMiB) + "M";
+}
+
 int exit_code_of(const std::vector<StageOutcome>& outcomes) {
   int code = 0;
   for (const StageOutcome& o : outcomes) {
@@ -45,6 +52,8 @@ int experiment_sweep(const SweepOptions& options) {
     // Every point's files are read as the stages will read them before anything is created.
     sweep = make_sweep_plan(load_sweep(options.sweep_file), out_dir);
     executor.slurm = sweep.sweep.slurm;
+    if (executor.slurm.memory.empty() && executor.memory.empty() && sweep.stage_memory_bytes > 0)
+      executor.slurm.memory = memory_request(sweep.stage_memory_bytes);
     fs::create_directories(out_dir);
     fs::copy_file(options.sweep_file, fs::path(out_dir) / "sweep.yaml", fs::copy_options::overwrite_existing);
     const std::vector<StageOutcome> before =

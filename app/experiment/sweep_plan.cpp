@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,8 @@
 #include "config/path_util.hpp"
 #include "config/task_config.hpp"
 #include "config/yaml_reader.hpp"
+#include "experiment/stage_check.hpp"
+#include "run/memory_watchdog.hpp"
 #include "purkinje/types/error.hpp"
 
 namespace purkinje::app {
@@ -150,8 +153,26 @@ const SweepParameter* culprit(const SweepFile& s, const std::string& message) {
   return s.parameters.empty() ? nullptr : &s.parameters.front();
 }
 
-// Reads each point's files as `purkinje run` will, in a scratch folder, before any stage runs.
-void check_points(const SweepPlan& sp, const StageWriter& writer) {
+// Whether points may configure their controller differently: a `controllers.` key (its block)
+// or an `arm.` key (the joints and limits it is configured for) varies.
+bool varies_controller(const SweepFile& s) {
+  for (const SweepParameter& p : s.parameters)
+    if (p.key.rfind("controllers.", 0) == 0 || p.key.rfind(kArmPrefix, 0) == 0) return true;
+  return false;
+}
+
+// A point's refusal, its scratch paths named as the point's files and blamed on a parameter.
+[[noreturn]] void refuse_point(const SweepPlan& sp, std::size_t i, const fs::path& scratch, std::string why) {
+  for (const char* file : {"task.yaml", "arm.yaml"})
+    for (std::size_t at; (at = why.find((scratch / file).string())) != std::string::npos;)
+      why.replace(at, (scratch / file).string().size(), std::string("point ") + std::to_string(i) + "'s " + file);
+  const SweepParameter* p = culprit(sp.sweep, why);
+  throw ConfigError((p ? p->origin + ": parameters: " + p->key : sp.sweep.file) + ": a value the task refuses: " + why);
+}
+
+// Reads each point's files as `purkinje run` will, in a scratch folder, and configures its
+// controller, before any stage runs. Returns the stage's memory need (check_stage_controller).
+std::uint64_t check_points(const SweepPlan& sp, const StageWriter& writer) {
   char scratch_template[] = "/tmp/purkinje-sweep-check-XXXXXX";
   if (::mkdtemp(scratch_template) == nullptr) throw ResourceError("/tmp: cannot create a scratch folder to check the sweep");
   const fs::path scratch(scratch_template);
@@ -162,21 +183,29 @@ void check_points(const SweepPlan& sp, const StageWriter& writer) {
       fs::remove_all(dir, ignored);
     }
   } cleanup{scratch};
-  for (std::size_t i = 0; i < sp.points.size(); ++i) {
-    const StageText text = writer.text(sp.points[i], sp.seeds.front(), scratch);
-    std::ofstream((scratch / "task.yaml").string()) << text.task_yaml;
-    if (!text.arm_yaml.empty()) std::ofstream((scratch / "arm.yaml").string()) << text.arm_yaml;
-    try {
-      load_task((scratch / "task.yaml").string());
-    } catch (const ConfigError& e) {
-      std::string why = e.what();
-      for (const char* file : {"task.yaml", "arm.yaml"})
-        for (std::size_t at; (at = why.find((scratch / file).string())) != std::string::npos;)
-          why.replace(at, (scratch / file).string().size(), std::string("point ") + std::to_string(i) + "'s " + file);
-      const SweepParameter* p = culprit(sp.sweep, why);
-      throw ConfigError((p ? p->origin + ": parameters: " + p->key : sp.sweep.file) + ": a value the task refuses: " + why);
+  const std::uint64_t program_bytes = resident_bytes();
+  std::uint64_t controller_bytes = 0;
+  bool configured = false;
+  // The files first (a typo is found at once), then the controllers (each configure allocates its network).
+  for (const bool configure : {false, true})
+    for (std::size_t i = 0; i < sp.points.size(); ++i) {
+      if (configure && i > 0 && !varies_controller(sp.sweep)) break;
+      const StageText text = writer.text(sp.points[i], sp.seeds.front(), scratch);
+      std::ofstream((scratch / "task.yaml").string()) << text.task_yaml;
+      if (!text.arm_yaml.empty()) std::ofstream((scratch / "arm.yaml").string()) << text.arm_yaml;
+      try {
+        if (!configure) {
+          load_task((scratch / "task.yaml").string());
+          continue;
+        }
+        const StageCheck c = check_stage_controller((scratch / "task.yaml").string(), sp.sweep.controller);
+        configured = configured || c.configured;
+        controller_bytes = std::max(controller_bytes, c.controller_bytes);
+      } catch (const ConfigError& e) {
+        refuse_point(sp, i, scratch, e.what());
+      }
     }
-  }
+  return configured ? program_bytes + controller_bytes : 0;
 }
 
 }  // namespace
@@ -188,7 +217,7 @@ SweepPlan make_sweep_plan(const SweepFile& sweep, const std::string& out_dir) {
   sp.seeds = sweep.seeds.empty() ? std::vector<std::uint64_t>{base.seed} : sweep.seeds;
   sp.points = points_of(sweep);
   const StageWriter writer(sp.sweep, base);
-  check_points(sp, writer);
+  sp.stage_memory_bytes = check_points(sp, writer);
   for (std::size_t i = 0; i < sp.points.size(); ++i)
     for (std::uint64_t seed : sp.seeds) {
       Stage s;

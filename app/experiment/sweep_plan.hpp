@@ -3,6 +3,7 @@
 // stage starts. Off-RT.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -20,11 +21,15 @@ struct SweepPlan {
   std::vector<SweepPoint> points;
   std::vector<std::uint64_t> seeds;  // the sweep's, or the task's own
   Plan plan;                         // stage point * seeds.size() + seed index
+  // What one stage's run makes resident, measured at the check: this program's own size and
+  // the largest a point's controller grew it by when configured (0: no simulator to check on).
+  std::uint64_t stage_memory_bytes = 0;
   std::size_t stage_of(std::size_t point, std::size_t seed) const { return point * seeds.size() + seed; }
 };
 
-// Throws ConfigError naming the sweep file's line and key when a point's task or arm file
-// would be refused (an unknown key, a value of the wrong type), and the task file's own errors.
+// Throws ConfigError naming the sweep file's line and key when a point's task or arm file, or its
+// controller's parameters, would be refused (an unknown key, a value of the wrong type or out of
+// range), and the task file's own errors.
 SweepPlan make_sweep_plan(const SweepFile& sweep, const std::string& out_dir);
 
 }  // namespace purkinje::app

@@ -11,6 +11,7 @@
 #include "config/exit_code.hpp"
 #include "config/task_config.hpp"
 #include "config/yaml_reader.hpp"
+#include "purkinje/types/error.hpp"
 #include "run/run_task.hpp"
 
 namespace purkinje::app {
@@ -32,23 +33,18 @@ struct RunCommandLine {
 int check_and_run(RunCommandLine& c) {
   for (const char* own : {"--controller", "--trials", "--seed", "--out", "--replace", "--telemetry", "--realtime", "--hal",
                            "--dds-config"})
-    if (!c.run.resume_dir.empty() && c.command->count(own) > 0) {
-      std::fprintf(stderr, "purkinje: run: --resume continues the run as it was started (its run-record.txt); "
-                   "expected no %s\n", own);
-      return 2;
-    }
-  if (c.run.resume_dir.empty() && c.run.task_path.empty()) {
-    std::fprintf(stderr, "purkinje: run: expected a task file (config/tasks/*.yaml) or --resume DIR (see purkinje run --help)\n");
-    return 2;
-  }
+    if (!c.run.resume_dir.empty() && c.command->count(own) > 0)
+      return report_error(ConfigError(std::string("--resume continues the run as it was started (its run-record.txt); "
+                                                  "expected no ") + own), "run: ");
+  if (c.run.resume_dir.empty() && c.run.task_path.empty())
+    return report_error(ConfigError("expected a task file (config/tasks/*.yaml) or --resume DIR (see purkinje run --help)"),
+                        "run: ");
   if (*c.trials_option) c.run.trials = c.trials;
   if (*c.seed_option) {
     const std::optional<std::int64_t> seed = parse_integer_text(c.seed);
-    if (!seed || *seed < 0 || *seed > kMaxSeed) {
-      std::fprintf(stderr, "purkinje: run: --seed: expected an integer in [0, %lld] written in digits, got '%s'\n",
-                   static_cast<long long>(kMaxSeed), c.seed.c_str());
-      return 2;
-    }
+    if (!seed || *seed < 0 || *seed > kMaxSeed)
+      return report_error(ConfigError("--seed: expected an integer in [0, " + std::to_string(kMaxSeed) +
+                                      "] written in digits, got '" + c.seed + "'"), "run: ");
     c.run.seed = static_cast<std::uint64_t>(*seed);
   }
   c.run.telemetry = c.telemetry == "all"    ? TelemetryMode::kAll

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "purkinje/types/error.hpp"
+#include "config/exit_code.hpp"
 #include "tools/cerebellum_bench.hpp"
 
 int main(int argc, char** argv) {
@@ -58,6 +59,6 @@ int main(int argc, char** argv) {
     std::fputs((json ? to_json(r) + "\n" : to_text(r)).c_str(), stdout);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_cerebellum: %s\n", e.what());
-    return 1;
+    return purkinje::app::exit_code_for(e);
   }
 }

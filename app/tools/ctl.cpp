@@ -5,7 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "config/exit_code.hpp"
 #include "purkinje/services/control_channel.hpp"
+#include "purkinje/types/error.hpp"
 #include "run/run_folder.hpp"
 #include "tools/commands.hpp"
 
@@ -26,8 +28,7 @@ int control_run(const std::string& run_dir, const std::vector<std::string>& word
   if ((verb != "status" && verb != "stop" && verb != "estop" && !takes_argument) || words.size() != (takes_argument ? 2u : 1u)) {
     std::string got;
     for (const std::string& w : words) got += (got.empty() ? "" : " ") + w;
-    std::fprintf(stderr, "purkinje: ctl: %s, got '%s'\n", kUsage, got.c_str());
-    return 2;
+    return report_error(ConfigError(std::string(kUsage) + ", got '" + got + "'"), "ctl: ");
   }
   std::string line = verb;
   if (takes_argument) {
@@ -40,17 +41,15 @@ int control_run(const std::string& run_dir, const std::vector<std::string>& word
   const std::string socket = (std::filesystem::path(run_dir) / kControlSocketName).string();
   std::error_code ec;
   if (!std::filesystem::is_socket(socket, ec)) {
-    std::fprintf(stderr, "purkinje: ctl: no run at %s (no %s there: is `purkinje run --out %s` running?)\n",
-                 run_dir.c_str(), kControlSocketName, run_dir.c_str());
-    return 1;
+    return report_error(ResourceError("no run at " + run_dir + " (no " + kControlSocketName +
+                                      " there: is `purkinje run --out " + run_dir + "` running?)"), "ctl: ");
   }
   std::string reply;
   try {
     // Only the run holding the folder may answer: its pid is in run.lock (run_folder.hpp).
     reply = control_request(socket, line, run_folder_pid(run_dir));
-  } catch (const std::runtime_error& e) {
-    std::fprintf(stderr, "purkinje: ctl: %s\n", e.what());
-    return 1;
+  } catch (const std::exception& e) {
+    return report_error(e, "ctl: ");
   }
   std::printf("%s\n", reply.c_str());
   return reply_ok(reply) ? 0 : 1;

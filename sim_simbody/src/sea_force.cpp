@@ -1,8 +1,8 @@
 #include "sea_force.hpp"
 
 #include <cmath>
-#include <stdexcept>
 
+#include "purkinje/types/error.hpp"
 #include "simbody_chain.hpp"
 
 namespace purkinje::sim::detail {
@@ -107,7 +107,8 @@ void ArmBodies::index_coordinates(const SimTK::SimbodyMatterSubsystem& matter, c
   for (std::size_t j = 0; j < links.size(); ++j) {
     link_qu[j] = links[j].getFirstQIndex(s);
     // One index serves q and u only while every Pin's q and u slots coincide.
-    if (links[j].getFirstUIndex(s) != link_qu[j]) throw std::logic_error("ArmBodies: link q/u indices differ");
+    if (links[j].getFirstUIndex(s) != link_qu[j])
+      throw SimulationError("ArmBodies: a link's q and u indices differ (one index serves both only on Pin joints)");
   }
 }
 

@@ -51,6 +51,8 @@ start() {
   export PATH="$PATH:/usr/sbin"
   user=$(id -un)
   host=$(hostname -s)
+  # The memory a stage may ask for (sbatch --mem): half the machine's, below what slurmd finds.
+  memory_mib=$(( $(awk '/^MemTotal:/ {print $2}' /proc/meminfo) / 2048 ))
   port=$((20000 + RANDOM % 20000))
   dd if=/dev/urandom of="$dir/munge/munge.key" bs=1024 count=1 status=none
   chmod 600 "$dir/munge/munge.key"
@@ -83,7 +85,7 @@ SchedulerType=sched/builtin
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 ReturnToService=2
-NodeName=purkinje-node NodeAddr=127.0.0.1 NodeHostname=$host CPUs=2 State=UNKNOWN
+NodeName=purkinje-node NodeAddr=127.0.0.1 NodeHostname=$host CPUs=2 RealMemory=$memory_mib State=UNKNOWN
 PartitionName=test Nodes=purkinje-node Default=YES MaxTime=INFINITE State=UP
 CONF
   export SLURM_CONF="$dir/slurm.conf"

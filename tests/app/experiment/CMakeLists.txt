@@ -17,14 +17,21 @@ gtest_discover_tests(test_app_experiment TEST_PREFIX "app." DISCOVERY_TIMEOUT 30
 add_executable(test_app_sweep test_sweep_file.cpp)
 target_link_libraries(test_app_sweep PRIVATE purkinje::app GTest::gtest_main)
 target_compile_definitions(test_app_sweep PRIVATE PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The plan configures each point's controller: the plugins must be built.
+foreach(plugin position cerebellar)
+  if(TARGET purkinje_controller_${plugin})
+    add_dependencies(test_app_sweep purkinje_controller_${plugin})
+  endif()
+endforeach()
 gtest_discover_tests(test_app_sweep TEST_PREFIX "app." DISCOVERY_TIMEOUT 30)
 
 foreach(t sweep_program sweep_slurm)
   add_executable(test_app_${t} test_${t}.cpp)
   target_link_libraries(test_app_${t} PRIVATE GTest::gtest_main)
   target_compile_definitions(test_app_${t} PRIVATE
-    PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PURKINJE_PROGRAM="$<TARGET_FILE:purkinje>")
-  add_dependencies(test_app_${t} purkinje purkinje_controller_position)
+    PURKINJE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PURKINJE_PROGRAM="$<TARGET_FILE:purkinje>"
+    PURKINJE_TEST_APP_PLUGIN_DIR="$<TARGET_FILE_DIR:purkinje_test_plugin_leaky>")
+  add_dependencies(test_app_${t} purkinje purkinje_controller_position purkinje_test_plugin_leaky)
 endforeach()
 gtest_discover_tests(test_app_sweep_program TEST_PREFIX "app." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 

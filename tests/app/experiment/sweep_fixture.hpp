@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -21,6 +22,18 @@ inline std::string small_sweep(const TempDir& dir, const std::string& smoothing_
                                      "final_window_trials: 2\nseeds: [1, 2]\nparameters:\n"
                                      "  - key: controllers.position.command_smoothing_s\n    values: " +
                                      smoothing_values + "\n");
+}
+
+// 2 points x 2 seeds x 3 trials with the test plugin `leaky`: point 0 keeps the RT contract,
+// point 1 allocates 1 MiB a tick, so its stages fail in their run (the memory watchdog ends it,
+// exit 1) where no check before the run could see it. The plugin is found on PURKINJE_PLUGIN_PATH,
+// which the stages inherit (sbatch exports the environment by default).
+inline std::string leaky_sweep(const TempDir& dir) {
+  ::setenv("PURKINJE_PLUGIN_PATH", PURKINJE_TEST_APP_PLUGIN_DIR, 1);
+  return dir.write("leaky.yaml", std::string("task: ") + PURKINJE_SOURCE_DIR +
+                                     "/config/tasks/circle.yaml\ncontroller: leaky\ntrials: 3\n"
+                                     "final_window_trials: 2\nseeds: [1, 2]\nparameters:\n"
+                                     "  - key: controllers.leaky.leak_mib_per_update\n    values: [0, 1]\n");
 }
 
 inline const std::vector<std::string>& sweep_stages() {

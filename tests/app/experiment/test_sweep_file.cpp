@@ -3,6 +3,7 @@
 // values, a stage per point and seed, each with the task file `purkinje run` will read.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <regex>
 #include <string>
@@ -11,6 +12,7 @@
 #include "experiment/sweep_file.hpp"
 #include "experiment/sweep_plan.hpp"
 #include "purkinje/types/error.hpp"
+#include "trial/in_process_arm.hpp"
 #include "temp_dir.hpp"
 
 namespace purkinje::app {
@@ -118,6 +120,19 @@ TEST(SweepPlan, CrossedValuesGiveEveryCombinationInFileOrder) {
   EXPECT_EQ(t.seed, 2u);
   EXPECT_EQ(t.trials, 4u);
   EXPECT_EQ(t.controller, "position");
+}
+
+// The paper's network holds its 36 M PF-PC weights as 4-byte floats: configuring it at the
+// check makes at least 144 MB resident, the floor of what a stage's sbatch --mem must hold.
+TEST(SweepPlan, StageMemoryIsMeasuredByConfiguringTheController) {
+  if (!have_simulator()) GTEST_SKIP() << "the check configures a controller on the simulated arm";
+  TempDir dir;
+  const std::string file = dir.write("sweep.yaml", "task: " + kCircle + "\ncontroller: cerebellar\ntrials: 2\n"
+                                                   "parameters:\n  - {key: trials.order, values: [sequential]}\n");
+  const SweepPlan sp = make_sweep_plan(load_sweep(file), (dir.path() / "out").string());
+  EXPECT_GE(sp.stage_memory_bytes, 36'000'000ull * sizeof(float));
+  std::printf("a cerebellar stage's memory need, measured at the check: %.0f MiB\n",
+              static_cast<double>(sp.stage_memory_bytes) / (1 << 20));
 }
 
 TEST(SweepPlan, ZippedValuesPairInOrder) {

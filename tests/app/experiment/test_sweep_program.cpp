@@ -50,23 +50,54 @@ TEST(ExperimentSweep, ReportHoldsTheStagesOwnNumbers) {
 TEST(ExperimentSweep, FailingStageIsReportedWithItsLogAndTheOthersFinish) {
   TempDir dir;
   const fs::path out = dir.path() / "out";
-  // 1000 s of smoothing is past the plugin's bound: its configure refuses, in the stage.
-  const ProgramResult r =
-      run_program("experiment sweep '" + small_sweep(dir, "[0.0, 1000]") + "' --out '" + out.string() + "'", dir);
+  const ProgramResult r = run_program("experiment sweep '" + leaky_sweep(dir) + "' --out '" + out.string() + "'", dir);
   EXPECT_EQ(r.exit_code, 1);
   const std::string err = joined(r.err_lines);
-  EXPECT_NE(err.find("stage point-1-seed-1: FAILED (exit code 2), see " + (out / "point-1-seed-1" / "run.log").string()),
+  EXPECT_NE(err.find("stage point-1-seed-1: FAILED (exit code 1), see " + (out / "point-1-seed-1" / "run.log").string()),
             std::string::npos) << err;
-  EXPECT_NE(read_text(out / "point-1-seed-1" / "run.log").find("command_smoothing_s"), std::string::npos);
+  EXPECT_NE(read_text(out / "point-1-seed-1" / "run.log").find("resident memory grew"), std::string::npos);
   EXPECT_EQ(trials_column(out / "point-0-seed-2" / "trials.csv", "mae_rad").size(), 3u);
   // --resume keeps the finished stages (their trials.csv untouched) and runs the failed ones again.
   const auto kept = fs::last_write_time(out / "point-0-seed-1" / "trials.csv");
-  const ProgramResult again =
-      run_program("experiment sweep '" + small_sweep(dir, "[0.0, 1000]") + "' --out '" + out.string() + "' --resume", dir);
+  const ProgramResult again = run_program("experiment sweep '" + leaky_sweep(dir) + "' --out '" + out.string() + "' --resume", dir);
   EXPECT_EQ(again.exit_code, 1);
   EXPECT_EQ(fs::last_write_time(out / "point-0-seed-1" / "trials.csv"), kept);
   EXPECT_NE(joined(again.err_lines).find("stage point-1-seed-2: FAILED"), std::string::npos);
   EXPECT_EQ(joined(again.err_lines).find("stage point-0-seed-1:"), std::string::npos) << "kept, not run again";
+}
+
+// A value the plugin's configure refuses (1000 s of smoothing, past its 10 s bound) is found by
+// configuring each point's controller before any stage starts.
+TEST(ExperimentSweep, ControllerParameterThePluginRefusesExitsTwoBeforeAnythingRuns) {
+  TempDir dir;
+  const fs::path out = dir.path() / "out";
+  const ProgramResult r =
+      run_program("experiment sweep '" + small_sweep(dir, "[0.0, 1000]") + "' --out '" + out.string() + "'", dir);
+  EXPECT_EQ(r.exit_code, 2);
+  const std::string err = joined(r.err_lines);
+  EXPECT_NE(err.find("small.yaml:7:5: parameters: controllers.position.command_smoothing_s: a value the task refuses"),
+            std::string::npos) << err;
+  EXPECT_NE(err.find("expected values in [0.000000, 10.000000], got 1000"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// A sweep killed before it wrote stages.csv (kill -9, a lost login node): each finished stage's
+// own exit_code file keeps it finished for --resume.
+TEST(ExperimentSweep, ResumeWithoutStagesCsvKeepsTheStagesThatFinished) {
+  TempDir dir;
+  const fs::path out = dir.path() / "out";
+  const std::string sweep = small_sweep(dir);
+  ASSERT_EQ(run_program("experiment sweep '" + sweep + "' --out '" + out.string() + "'", dir).exit_code, 0);
+  ASSERT_TRUE(fs::remove(out / "stages.csv"));
+  fs::remove(out / "point-1-seed-2" / "exit_code");  // this one died with the command
+  const auto kept = fs::last_write_time(out / "point-0-seed-1" / "trials.csv");
+  const ProgramResult again = run_program("experiment sweep '" + sweep + "' --out '" + out.string() + "' --resume", dir);
+  ASSERT_EQ(again.exit_code, 0) << joined(again.err_lines);
+  EXPECT_EQ(fs::last_write_time(out / "point-0-seed-1" / "trials.csv"), kept);
+  const std::string err = joined(again.err_lines);
+  EXPECT_NE(err.find("stage point-1-seed-2: done"), std::string::npos) << err;
+  for (const char* finished : {"point-0-seed-1", "point-0-seed-2", "point-1-seed-1"})
+    EXPECT_EQ(err.find(std::string("stage ") + finished + ":"), std::string::npos) << finished << " kept, not run again";
 }
 
 TEST(ExperimentSweep, BadSweepFileExitsTwoBeforeAnythingRuns) {
@@ -76,7 +107,7 @@ TEST(ExperimentSweep, BadSweepFileExitsTwoBeforeAnythingRuns) {
                                                      "  - {key: trials.order, values: [sequential, 5]}\n");
   const ProgramResult r = run_program("experiment sweep '" + file + "' --out '" + (dir.path() / "out").string() + "'", dir);
   EXPECT_EQ(r.exit_code, 2);
-  ASSERT_FALSE(r.err_lines.empty());
+  ASSERT_EQ(r.err_lines.size(), 1u) << "the files are read before any controller is configured: " << joined(r.err_lines);
   EXPECT_NE(r.err_lines[0].find("bad.yaml:4:5: parameters: trials.order"), std::string::npos) << r.err_lines[0];
   EXPECT_FALSE(fs::exists(dir.path() / "out"));
 }

@@ -61,12 +61,12 @@ TEST_F(SlurmSweep, FailingStageIsReportedWithItsLogAndTheOthersFinish) {
   TempDir dir;
   const fs::path out = dir.path() / "out";
   ProgramResult r;
-  timed_run("experiment sweep '" + small_sweep(dir, "[0.0, 1000]") + "' --out '" + out.string() + "' --executor slurm", dir, r);
+  timed_run("experiment sweep '" + leaky_sweep(dir) + "' --out '" + out.string() + "' --executor slurm", dir, r);
   EXPECT_EQ(r.exit_code, 1);
   const std::string err = joined(r.err_lines);
-  EXPECT_NE(err.find("stage point-1-seed-2: FAILED (exit code 2), see " + (out / "point-1-seed-2" / "run.log").string()),
+  EXPECT_NE(err.find("stage point-1-seed-2: FAILED (exit code 1), see " + (out / "point-1-seed-2" / "run.log").string()),
             std::string::npos) << err;
-  EXPECT_NE(read_text(out / "point-1-seed-2" / "run.log").find("command_smoothing_s"), std::string::npos);
+  EXPECT_NE(read_text(out / "point-1-seed-2" / "run.log").find("resident memory grew"), std::string::npos);
   for (const char* done : {"point-0-seed-1", "point-0-seed-2"})
     EXPECT_EQ(trials_column(out / done / "trials.csv", "mae_rad").size(), 3u) << done;
 }

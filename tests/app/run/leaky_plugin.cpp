@@ -16,12 +16,16 @@ class Leaky final : public purkinje::Controller {
  public:
   const char* name() const noexcept override { return "leaky"; }
   purkinje::CommandMode claimed_interface() const noexcept override { return purkinje::CommandMode::kTorque; }
-  void configure(const purkinje::ControllerConfig&) override { blocks_.reserve(kMaxBlocks); }
+  // leak_mib_per_update: 0 keeps the contract (a sweep's point that runs), 1 the leak.
+  void configure(const purkinje::ControllerConfig& config) override {
+    leaks_ = config.params.number("leak_mib_per_update", 1.0, 0.0, 1.0) > 0.0;
+    blocks_.reserve(kMaxBlocks);
+  }
   purkinje::Status activate(const purkinje::JointState&, const purkinje::JointCommand&) noexcept override {
     return purkinje::Status::ok();
   }
   purkinje::Status update(const purkinje::UpdateInput& in, purkinje::JointCommand& cmd) noexcept override {
-    if (blocks_.size() < kMaxBlocks) {
+    if (leaks_ && blocks_.size() < kMaxBlocks) {
       blocks_.push_back(std::unique_ptr<char[]>(new char[kBytesPerUpdate]));
       std::memset(blocks_.back().get(), 1, kBytesPerUpdate);  // resident, not only reserved
     }
@@ -35,6 +39,7 @@ class Leaky final : public purkinje::Controller {
 
  private:
   std::vector<std::unique_ptr<char[]>> blocks_;
+  bool leaks_ = true;
 };
 
 }  // namespace

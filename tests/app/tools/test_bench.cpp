@@ -80,7 +80,7 @@ void expect_shared_keys(const std::string& json) {
   EXPECT_GT(*json_number(json, "cf", "spikes_per_s"), 0.0) << json;
 }
 
-TEST(BenchProgram, CerebellumJsonHasTheIssueKeysWithConsistentNumbers) {
+TEST(BenchProgram, CerebellumJsonHasEveryKeyWithConsistentNumbers) {
   TempDir dir;
   const Result r = purkinje::app::testing::run_program("bench cerebellum --seconds 0.2 --json", dir);
   ASSERT_EQ(r.exit_code, 0) << joined(r.err_lines);
@@ -95,7 +95,7 @@ TEST(BenchProgram, CerebellumJsonHasTheIssueKeysWithConsistentNumbers) {
   EXPECT_GT(*json_number(r.out, "tick_us_max", "worst_case"), 0.0) << r.out;
 }
 
-TEST(BenchProgram, LoopJsonHasTheIssueKeysAndTheSplitAddsUp) {
+TEST(BenchProgram, LoopJsonHasEveryKeyAndTheSplitAddsUp) {
   TempDir dir;
   const Result r = purkinje::app::testing::run_program("bench loop --seconds 0.2 --json", dir);
   ASSERT_EQ(r.exit_code, 0) << joined(r.err_lines);

@@ -150,7 +150,7 @@ TEST(Ctl, AFolderOtherUsersMayWriteIsNotTrusted) {
   ASSERT_TRUE(server.ready());
   fs::permissions(run, fs::perms(0777));  // anyone could have put this socket and lock here
   const CtlResult r = ctl(run, "estop");
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 2) << "a RunFolderError: the folder named is the user's input (app/README.md's exit codes)";
   EXPECT_EQ(r.out, "");
   EXPECT_TRUE(contains(r.err, run.string() + ": other users may write to it (mode 0777)")) << r.err;
 }

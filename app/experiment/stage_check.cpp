@@ -1,0 +1,27 @@
+#include "experiment/stage_check.hpp"
+
+#include <memory>
+
+#include "config/task_config.hpp"
+#include "purkinje/types/error.hpp"
+#include "run/controller_factory.hpp"
+#include "run/memory_watchdog.hpp"
+#include "trial/in_process_arm.hpp"
+#include "trial/trajectory.hpp"
+
+namespace purkinje::app {
+
+StageCheck check_stage_controller(const std::string& task_file, const std::string& controller) {
+  const TaskConfig task = load_task(task_file);
+  if (!have_simulator()) return {};
+  const Trajectory trajectory = make_trajectory(task.position_path, task.velocity_path, task.sample_period_s,
+                                                task.samples_per_trial, task.segments);
+  const std::unique_ptr<InProcessArm> arm = make_in_process_arm(task.arm);
+  const ControllerFactory factory(task, base_controller_config(arm->hardware(), task, trajectory));
+  const std::uint64_t before = resident_bytes();
+  const LoadedController configured = factory.make(controller.empty() ? task.controller : controller);
+  const std::uint64_t after = resident_bytes();
+  return {true, after > before ? after - before : 0};
+}
+
+}  // namespace purkinje::app
