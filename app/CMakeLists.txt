@@ -1,6 +1,6 @@
 # The `purkinje` program: the one place that composes the loop, the arm, the plugins, the YAML
 # configuration and the outputs. One static library per room, each linking only the rooms
-# above it (config, trial, run, then experiment and tools); main.cpp is the command line.
+# above it (config, trial, run, then experiment and tools, then arm); main.cpp is the command line.
 # Without the simulator (PURKINJE_BUILD_SIM=OFF, the aarch64 board) it runs robots over DDS:
 # the Simbody files below are left out and PURKINJE_WITH_SIM is not defined.
 if(NOT TARGET purkinje::hal_dds)
@@ -116,9 +116,23 @@ if(TARGET purkinje::sim_simbody)
   target_link_libraries(purkinje_app_tools PUBLIC purkinje::dynamics_validation)
 endif()
 
+# arm/: `arm init` and `trajectory`, an arm file and its tasks from any URDF (the simulator's
+# URDF reader and dynamics, so only with it).
+if(TARGET purkinje::sim_simbody)
+  add_library(purkinje_app_arm STATIC
+    arm/arm_cli.cpp
+    arm/arm_init.cpp
+    arm/arm_file_text.cpp
+    arm/actuator_rule.cpp)
+  target_link_libraries(purkinje_app_arm PUBLIC purkinje_app_experiment purkinje::sim_simbody)
+endif()
+
 # Every room, for the tests.
 add_library(purkinje_app INTERFACE)
 target_link_libraries(purkinje_app INTERFACE purkinje_app_experiment purkinje_app_tools)
+if(TARGET purkinje_app_arm)
+  target_link_libraries(purkinje_app INTERFACE purkinje_app_arm)
+endif()
 add_library(purkinje::app ALIAS purkinje_app)
 
 add_executable(purkinje main.cpp)

@@ -6,6 +6,9 @@
 #include <string>
 
 #include "experiment/experiment_command.hpp"
+#ifdef PURKINJE_WITH_SIM
+#include "arm/arm_cli.hpp"
+#endif
 #include "run/run_cli.hpp"
 #include "tools/tools_cli.hpp"
 
@@ -15,6 +18,9 @@ int main(int argc, char** argv) {
   purkinje::app::add_run_commands(app);
   purkinje::app::add_experiment_commands(app);
   purkinje::app::add_tools_commands(app);
+#ifdef PURKINJE_WITH_SIM
+  purkinje::app::add_arm_commands(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {  // a sub-command's exit code (exit_code.hpp)

@@ -1,12 +1,25 @@
 #include "config/arm_config_file.hpp"
 
 #include <filesystem>
+#include <sstream>
 
 #include "config/identified_dynamics_file.hpp"
 #include "config/path_util.hpp"
 #include "config/yaml_reader.hpp"
 
 namespace purkinje::app {
+namespace {
+
+// A rotor below this would make the rotor-on-spring mode too fast for any integrator step.
+constexpr double kMinRotorInertiaKgm2 = 1e-6;
+
+std::string compact(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+}  // namespace
 
 sim::ArmConfig load_arm_config(const std::string& path) {
   YamlMap root(load_yaml_file(path), path);
@@ -28,9 +41,15 @@ sim::ArmConfig load_arm_config(const std::string& path) {
   const std::size_t dof = arm.joints.size();
 
   YamlMap sea = root.map("sea");
-  const auto k = sea.numbers("stiffness_nm_per_rad", dof, 1.0, 1e6);
-  const auto inertia = sea.numbers("rotor_inertia_kgm2", dof, 1e-6, 100.0);
+  // Stiffness 0 is a rigid joint (sim/arm_config.hpp): no rotor, so its rotor inertia may be 0.
+  const auto k = sea.numbers("stiffness_nm_per_rad", dof, 0.0, 1e6);
+  const auto inertia = sea.numbers("rotor_inertia_kgm2", dof, 0.0, 100.0);
   const auto damping = sea.numbers("damping_nms_per_rad", dof, 0.0, 1e4);
+  for (std::size_t i = 0; i < dof; ++i)
+    if (k[i] > 0.0 && inertia[i] < kMinRotorInertiaKgm2)
+      throw ConfigError(sea.origin("rotor_inertia_kgm2") + ": sea.rotor_inertia_kgm2[" + std::to_string(i) + "] (" +
+                        arm.joints[i] + "): expected a number in [1e-06, 100] for a joint with a spring (stiffness > 0; "
+                        "0 only for a rigid joint), got " + compact(inertia[i]));
   sea.reject_unknown_keys();
   arm.sea.resize(dof);
   for (std::size_t i = 0; i < dof; ++i) arm.sea[i] = {k[i], inertia[i], damping[i]};

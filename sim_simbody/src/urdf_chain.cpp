@@ -143,10 +143,7 @@ bool welded_pose(const urdf::ModelInterface& model, const std::string& ancestor,
   return true;
 }
 
-}  // namespace
-
-Chain load_urdf_chain(const std::string& urdf_path, const std::string& base_link,
-                      const std::vector<std::string>& joint_names) {
+urdf::ModelInterfaceSharedPtr read_urdf_model(const std::string& urdf_path) {
   std::ifstream file(urdf_path);
   if (!file) fail(urdf_path, "cannot open the file");
   std::stringstream read;
@@ -164,6 +161,60 @@ Chain load_urdf_chain(const std::string& urdf_path, const std::string& base_link
     fail(urdf_path, "not a valid URDF (malformed XML, or an element urdfdom rejects: its "
                     "console message above names it)");
   }
+  return model;
+}
+
+const char* joint_type_name(int type) {
+  switch (type) {
+    case urdf::Joint::CONTINUOUS: return "continuous";
+    case urdf::Joint::PRISMATIC: return "prismatic";
+    case urdf::Joint::FLOATING: return "floating";
+    case urdf::Joint::PLANAR: return "planar";
+    case urdf::Joint::FIXED: return "fixed";
+    case urdf::Joint::REVOLUTE: return "revolute";
+    default: return "unknown";
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> chain_joints_between(const std::string& urdf_path, const std::string& base_link,
+                                              const std::string& tip_link) {
+  const urdf::ModelInterfaceSharedPtr model = read_urdf_model(urdf_path);
+  for (const std::string* name : {&base_link, &tip_link})
+    if (!model->getLink(*name)) fail(urdf_path, "link '" + *name + "' is not a <link> of the URDF");
+  // Up from the tip: a tree gives one path, which must meet the base.
+  std::vector<urdf::JointSharedPtr> path;
+  for (auto link = model->getLink(tip_link); link->name != base_link;) {
+    if (!link->parent_joint)
+      fail(urdf_path, "tip link '" + tip_link + "' is not below base link '" + base_link +
+                          "' (expected base as an ancestor of tip)");
+    path.push_back(link->parent_joint);
+    link = model->getLink(link->parent_joint->parent_link_name);
+  }
+  std::vector<std::string> joints;
+  for (auto it = path.rbegin(); it != path.rend(); ++it) {
+    const urdf::Joint& joint = **it;
+    if (joint.type == urdf::Joint::FIXED) continue;
+    if (joint.type != urdf::Joint::REVOLUTE)
+      fail(urdf_path, "joint '" + joint.name + "': type \"" + joint_type_name(joint.type) +
+                          "\" cannot be bounded, expected \"revolute\" with <limit lower upper>");
+    // A moving joint off the path hangs mass the chain would not carry.
+    const auto parent = model->getLink(joint.parent_link_name);
+    for (const auto& other : parent->child_joints)
+      if (other->type != urdf::Joint::FIXED && other->name != joint.name)
+        fail(urdf_path, "link '" + parent->name + "': a branch between base and tip (moving joints '" + joint.name +
+                            "' and '" + other->name + "'), expected one serial chain");
+    joints.push_back(joint.name);
+  }
+  if (joints.empty())
+    fail(urdf_path, "no moving joint between base link '" + base_link + "' and tip link '" + tip_link + "'");
+  return joints;
+}
+
+Chain load_urdf_chain(const std::string& urdf_path, const std::string& base_link,
+                      const std::vector<std::string>& joint_names) {
+  const urdf::ModelInterfaceSharedPtr model = read_urdf_model(urdf_path);
   if (!model->getLink(base_link)) fail(urdf_path, "base link '" + base_link + "' is not a <link>");
   if (joint_names.empty()) fail(urdf_path, "no joints requested");
 

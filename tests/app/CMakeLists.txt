@@ -23,6 +23,6 @@ endif()
 
 # The tests' helpers (a temp folder, the program run as a user runs it, a child process).
 include_directories(${PROJECT_SOURCE_DIR}/tests/support)
-foreach(room config trial run experiment tools)
+foreach(room config trial run experiment tools arm)
   add_subdirectory(${room})
 endforeach()

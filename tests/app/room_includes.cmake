@@ -1,19 +1,20 @@
 # cmake -DAPP_DIR=<source>/app -P room_includes.cmake: fails when a room of app/ includes a room
-# below it (app/README.md: config, trial, run, then experiment and tools, which are siblings).
+# below it (app/README.md: config, trial, run, then experiment and tools, which are siblings, then arm).
 cmake_minimum_required(VERSION 3.22)
 set(allowed_config config)
 set(allowed_trial config trial)
 set(allowed_run config trial run)
 set(allowed_experiment config trial run experiment)
 set(allowed_tools config trial run tools)
+set(allowed_arm config trial run experiment arm)
 set(failures "")
-foreach(room config trial run experiment tools)
+foreach(room config trial run experiment tools arm)
   file(GLOB files ${APP_DIR}/${room}/*.hpp ${APP_DIR}/${room}/*.cpp)
   if(NOT files)
     message(FATAL_ERROR "${APP_DIR}/${room}: no sources (the room list is out of date)")
   endif()
   foreach(file ${files})
-    file(STRINGS ${file} includes REGEX "^#include \"(config|trial|run|experiment|tools)/")
+    file(STRINGS ${file} includes REGEX "^#include \"(config|trial|run|experiment|tools|arm)/")
     foreach(line ${includes})
       string(REGEX REPLACE "^#include \"([a-z]+)/.*" "\\1" target_room "${line}")
       if(NOT target_room IN_LIST allowed_${room})

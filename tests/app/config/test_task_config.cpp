@@ -1,4 +1,5 @@
 #include "config/task_config.hpp"
+#include "config/arm_config_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -388,7 +389,28 @@ void expect_arm_file_error(const std::string& from, const std::string& to, int c
 
 TEST(TaskConfigBadInput, ArmFileWithTheWrongNumberOfSpringsIsNamed) {
   expect_arm_file_error("[843, 843, 843, 843, 250, 250, 250]", "[843, 843, 843, 843, 250, 250]", 25,
-                        "sea.stiffness_nm_per_rad: expected a list of 7 numbers in [1, 1e+06], got a list of 6");
+                        "sea.stiffness_nm_per_rad: expected a list of 7 numbers in [0, 1e+06], got a list of 6");
+}
+
+// Stiffness 0 is a rigid joint, which needs no rotor: the loader takes it, with rotor inertia 0.
+TEST(TaskConfig, ArmFileTakesARigidJointWithoutARotor) {
+  TempDir dir;
+  std::string arm = read_text(kTasks + "../arm/baxter_left.yaml");
+  arm.replace(arm.find("urdf: ../"), 9, "urdf: " + kTasks + "../../config/");
+  arm.replace(arm.find("[843, 843, 843, 843, 250, 250, 250]"), 35, "[0, 843, 843, 843, 250, 250, 250]");
+  arm.replace(arm.find("[0.05, 0.05,"), 12, "[0.0, 0.05,");
+  const std::string arm_path = dir.write("arm.yaml", arm);
+  const sim::ArmConfig loaded = load_arm_config(arm_path);
+  EXPECT_EQ(loaded.sea[0].stiffness_nm_per_rad, 0.0);
+  EXPECT_EQ(loaded.sea[0].rotor_inertia_kgm2, 0.0);
+  EXPECT_EQ(loaded.sea[1].stiffness_nm_per_rad, 843.0);
+}
+
+// A joint with a spring needs a rotor: rotor inertia 0 beside a stiffness > 0 is refused.
+TEST(TaskConfigBadInput, ArmFileWithASpringButNoRotorIsNamed) {
+  expect_arm_file_error("[0.05, 0.05,", "[0.0, 0.05,", 23,
+                        "sea.rotor_inertia_kgm2[0] (left_s0): expected a number in [1e-06, 100] for a joint with a "
+                        "spring (stiffness > 0; 0 only for a rigid joint), got 0");
 }
 
 TEST(TaskConfigBadInput, ArmFileWithANonPositiveStepCapIsNamed) {

@@ -46,6 +46,13 @@ struct Chain {
 // Parses with urdfdom; throws UrdfError on malformed XML, a missing joint, a joint that
 // is not revolute, a non-unit axis, a zero or negative mass, a non-finite number, a bad
 // <limit>, or joints that do not form one chain from base_link in the order given.
+// The moving joints on the path from base_link down to tip_link, base first (fixed joints
+// skipped): the `joints` an arm file lists. Throws UrdfError on an unknown link, a tip not
+// below the base, a joint on the path that is not revolute (continuous, prismatic: no bounds
+// the arm can take), a branch (a link of the path with a second moving joint), or no moving joint.
+std::vector<std::string> chain_joints_between(const std::string& urdf_path, const std::string& base_link,
+                                              const std::string& tip_link);
+
 Chain load_urdf_chain(const std::string& urdf_path, const std::string& base_link,
                       const std::vector<std::string>& joint_names);
 
