@@ -123,7 +123,11 @@ if(TARGET purkinje::sim_simbody)
     arm/arm_cli.cpp
     arm/arm_init.cpp
     arm/arm_file_text.cpp
-    arm/actuator_rule.cpp)
+    arm/actuator_rule.cpp
+    arm/chain_kinematics.cpp
+    arm/inverse_kinematics.cpp
+    arm/cartesian_path.cpp
+    arm/trajectory_command.cpp)
   target_link_libraries(purkinje_app_arm PUBLIC purkinje_app_experiment purkinje::sim_simbody)
 endif()
 

@@ -52,7 +52,7 @@ RuleGains choose_position_gains(const JointPlant& plant, double effort_nm, doubl
     throw ConfigError("position gains for " + plant.joint + ": no P in [1, " + std::to_string(ceiling) +
                       "] N m/rad has gains the rule accepts (every pole damped zeta >= 0.3, the PID stable)");
   if (refused == 0.0) return *rule_at(plant, accepted);  // the ceiling bounds it (a rigid joint)
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < 16; ++i) {  // the grid's 14 % step halved 16 times: the edge to 2e-6
     const double mid = std::sqrt(accepted * refused);
     (rule_at(plant, mid) ? accepted : refused) = mid;
   }
