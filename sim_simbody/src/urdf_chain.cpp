@@ -184,9 +184,12 @@ std::vector<std::string> chain_joints_between(const std::string& urdf_path, cons
   for (const std::string* name : {&base_link, &tip_link})
     if (!model->getLink(*name)) fail(urdf_path, "link '" + *name + "' is not a <link> of the URDF");
   // Up from the tip: a tree gives one path, which must meet the base.
+  std::vector<urdf::LinkSharedPtr> all_links;
   std::vector<urdf::JointSharedPtr> path;
+  std::size_t links = 0;
+  model->getLinks(all_links);
   for (auto link = model->getLink(tip_link); link->name != base_link;) {
-    if (!link->parent_joint)
+    if (!link->parent_joint || ++links > all_links.size())  // the root passed (or a cycle urdfdom let through)
       fail(urdf_path, "tip link '" + tip_link + "' is not below base link '" + base_link +
                           "' (expected base as an ancestor of tip)");
     path.push_back(link->parent_joint);

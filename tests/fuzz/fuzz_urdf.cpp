@@ -1,4 +1,5 @@
-// libFuzzer target: the URDF chain loader (urdfdom, then our checks) on arbitrary XML.
+// libFuzzer target: the URDF chain loader (urdfdom, then our checks) and the walk between two
+// links (`arm init`) on arbitrary XML.
 // A UrdfError is the expected answer to bad input; anything else is a bug, and so is an
 // accepted chain holding a non-finite number or a non-positive mass.
 #include <unistd.h>
@@ -48,6 +49,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       check_finite(j.velocity_rad_s);
     }
     for (double x : chain.tool_offset_m) check_finite(x);
+  } catch (const purkinje::UrdfError&) {
+  }
+  try {
+    // `arm init`'s walk from a tip up to the base: a chain found is never empty.
+    if (chain_joints_between(path, "world", "tip").empty()) std::abort();
   } catch (const purkinje::UrdfError&) {
   }
   return 0;

@@ -207,5 +207,13 @@ TEST(UrdfChainErrors, MissingFile) {
   expect_error("/nonexistent/arm.urdf", {"hinge"}, "cannot open");
 }
 
+// `arm init`'s walk: Baxter's left arm from its mount to the hand, or to the gripper welded
+// below it, is the shipped arm file's seven joints; the right arm's hand is not below the left mount.
+TEST(UrdfChain, TheJointsBetweenTwoLinksAreTheArmsChain) {
+  EXPECT_EQ(chain_joints_between(PURKINJE_BAXTER_URDF, "left_arm_mount", "left_hand"), kLeftArm);
+  EXPECT_EQ(chain_joints_between(PURKINJE_BAXTER_URDF, "left_arm_mount", "left_gripper"), kLeftArm);
+  EXPECT_THROW(chain_joints_between(PURKINJE_BAXTER_URDF, "left_arm_mount", "right_hand"), UrdfError);
+}
+
 }  // namespace
 }  // namespace purkinje::sim
