@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "arm/actuator_rule.hpp"
 #include "config/exit_code.hpp"
@@ -16,8 +14,6 @@
 
 namespace purkinje::app {
 namespace {
-
-namespace fs = std::filesystem;
 
 // x to `digits` significant figures, the precision the shipped arm file states its gains with.
 double round_to(double x, int digits) {

@@ -42,9 +42,22 @@ ArmInitOptions baxter_options(const TempDir& dir) {
   return o;
 }
 
+// One draft of Baxter's left arm for the tests that read it (a draft takes seconds: the P search).
+const ArmDraft& baxter_draft() {
+  static const TempDir dir;
+  static const ArmDraft draft = draft_arm(baxter_options(dir));
+  return draft;
+}
+
+// The draft's file, written into `dir` (its URDF path relative to there).
+std::string write_baxter_arm(const TempDir& dir) {
+  ArmDraft d = baxter_draft();
+  d.options.out_path = (dir.path() / "arm.yaml").string();
+  return dir.write("arm.yaml", arm_yaml(d));
+}
+
 TEST(ArmInit, BaxtersLeftArmHasTheShippedJointsAndRotorsByTheRule) {
-  TempDir dir;
-  const ArmDraft d = draft_arm(baxter_options(dir));
+  const ArmDraft& d = baxter_draft();
   const sim::ArmConfig shipped = load_arm_config(kSource + "/config/arm/baxter_left.yaml");
   ASSERT_EQ(d.joints, shipped.joints);
   for (std::size_t j = 0; j < d.joints.size(); ++j) {
@@ -102,7 +115,7 @@ TEST(ArmInit, TheWrittenFileLoadsThroughTheStrictLoaderAsDrafted) {
   TempDir dir;
   const ArmInitOptions o = baxter_options(dir);
   ASSERT_EQ(arm_init(o), 0);
-  const ArmDraft d = draft_arm(o);
+  const ArmDraft& d = baxter_draft();
   const sim::ArmConfig loaded = load_arm_config(o.out_path);
   EXPECT_EQ(std::filesystem::path(loaded.urdf_path).lexically_normal(), std::filesystem::path(kBaxterUrdf).lexically_normal());
   EXPECT_EQ(loaded.base_link, "left_arm_mount");
@@ -122,7 +135,7 @@ TEST(ArmInit, TheWrittenFileLoadsThroughTheStrictLoaderAsDrafted) {
 // paper's Table III), with the bound at twice that.
 TEST(ArmInit, APositionRunOnTheGeneratedArmTracksTheCircle) {
   TempDir dir;
-  ASSERT_EQ(arm_init(baxter_options(dir)), 0);
+  write_baxter_arm(dir);
   const std::string traj = kSource + "/config/trajectories/horizontalCircle_1000samples_2seconds_r12_";
   const std::string task = dir.write("task.yaml", "name: circle\narm: arm.yaml\ntrajectory:\n  position: " + traj +
                                                       "position.txt\n  velocity: " + traj +
