@@ -137,9 +137,13 @@ JointPath plan_joint_path(const TrajectoryOptions& o) {
   std::vector<double> q = start, segment_start;
   for (std::size_t k = 0; k < p.cartesian.points_m.size(); ++k) {
     target.position_m = p.cartesian.points_m[k];
-    // Each segment (a reach) starts where the first did: from the same solution.
-    const bool first_of_segment = k % p.cartesian.samples_per_segment == 0;
-    IkResult r = ik.solve(target, first_of_segment && k > 0 ? segment_start : q);
+    // Each segment (a reach) starts where the first did, at the centre: the same solution.
+    if (k > 0 && k % p.cartesian.samples_per_segment == 0) {
+      q = segment_start;
+      p.position_rad.push_back(q);
+      continue;
+    }
+    IkResult r = ik.solve(target, q);
     if (k == 0) {  // from the start pose to the path's first point: as many solves as it takes
       for (int i = 0; i < 50 && r.position_error_m > 1e-9; ++i) r = ik.solve(target, r.q_rad);
     }
@@ -148,7 +152,7 @@ JointPath plan_joint_path(const TrajectoryOptions& o) {
                         number(r.position_error_m * 1e3) + " mm from the path, expected below " +
                         number(kIkToleranceM * 1e3) + " mm (a point out of reach, or a joint held at its limit)");
     q = r.q_rad;
-    if (first_of_segment && k == 0) segment_start = q;
+    if (k == 0) segment_start = q;
     p.worst_position_error_m = std::max(p.worst_position_error_m, r.position_error_m);
     p.worst_orientation_error_rad = std::max(p.worst_orientation_error_rad, r.orientation_error_rad);
     p.position_rad.push_back(q);

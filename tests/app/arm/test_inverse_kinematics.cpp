@@ -212,6 +212,28 @@ TEST(Trajectory, BaxtersDefaultCircleIsTheAuthorsWithin50Milliradians) {
   EXPECT_LT(worst_against_authors(baxter_circle(dir), kCirclePath + "position.txt"), 0.05);
 }
 
+// Reaches: one segment per target, each from the centre (the same joint pose at each start) to
+// its target at mid-segment (the minimum-jerk profile's s = 1) and back.
+TEST(Trajectory, ReachesStartTogetherAndTouchEachTargetHalfway) {
+  TempDir dir;
+  TrajectoryOptions o = baxter_circle(dir);
+  o.shape = "targets";
+  o.path.shape = PathShape::kTargets;
+  o.start_rad = rows_of(kCirclePath + "position.txt")[0];
+  const Vec3 c = kPaperCentreM;
+  const std::vector<Vec3> targets = {{c[0] + 0.1, c[1], c[2]}, {c[0], c[1] - 0.1, c[2] + 0.05}};
+  o.targets_path = dir.write("targets.txt", "0.621385 -0.422713 -0.232946\n0.521385 -0.522713 -0.182946\n");
+  const JointPath p = plan_joint_path(o);
+  ASSERT_EQ(p.cartesian.segments, 2u);
+  ASSERT_EQ(p.position_rad.size(), 2000u);
+  const ChainKinematics k(baxter_chain());
+  for (std::size_t s = 0; s < 2; ++s) {
+    for (std::size_t j = 0; j < 7; ++j) EXPECT_EQ(p.position_rad[s * 1000][j], p.position_rad[0][j]);
+    const HandPose at_target = k.pose(p.position_rad[s * 1000 + 500]);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(at_target.position_m[i], targets[s][i], kIkToleranceM) << s;
+  }
+}
+
 // From the URDF to a run: `arm init`, then the circle for that arm file (its task passes the
 // run's reader and checks), then a trial of it under the position controller, tracked within
 // twice the factory baseline's circle MAE.
