@@ -1,5 +1,4 @@
 // arm_yaml: the arm file `arm init` writes, every key with the comment saying where it came from.
-#include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -7,17 +6,14 @@
 
 #include "arm/actuator_rule.hpp"
 #include "arm/arm_init.hpp"
+#include "config/number_text.hpp"
 
 namespace purkinje::app {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string number(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", x);
-  return buffer;
-}
+std::string number(double x) { return number_text(x, 6); }
 
 template <class F>
 std::string list(std::size_t n, F value) {

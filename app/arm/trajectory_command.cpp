@@ -9,6 +9,7 @@
 #include "arm/inverse_kinematics.hpp"
 #include "config/arm_config_file.hpp"
 #include "config/exit_code.hpp"
+#include "config/number_text.hpp"
 #include "config/task_config.hpp"
 #include "purkinje/sim/urdf_chain.hpp"
 #include "purkinje/types/error.hpp"
@@ -19,11 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string number(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.9g", x);
-  return b;
-}
+std::string number(double x) { return number_text(x); }
 
 std::vector<double> start_pose(const TrajectoryOptions& o, const sim::Chain& chain) {
   if (o.start_rad.empty()) {

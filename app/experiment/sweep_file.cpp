@@ -1,10 +1,10 @@
 #include "experiment/sweep_file.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
 #include <set>
 
+#include "config/number_text.hpp"
 #include "config/path_util.hpp"
 #include "config/yaml_reader.hpp"
 #include "purkinje/types/error.hpp"
@@ -33,9 +33,7 @@ std::vector<YAML::Node> range_values(YamlMap& range) {
   for (std::size_t i = 0; i < count; ++i) {
     // From the ends, not by adding steps: the last value is `to` exactly.
     const double x = count == 1 ? from : from + (to - from) * static_cast<double>(i) / static_cast<double>(count - 1);
-    char text[32];
-    std::snprintf(text, sizeof text, "%.9g", x);
-    out.push_back(YAML::Load(text));
+    out.push_back(YAML::Load(number_text(x)));
   }
   return out;
 }

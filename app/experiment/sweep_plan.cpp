@@ -8,12 +8,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "config/number_text.hpp"
 #include "config/path_util.hpp"
 #include "config/task_config.hpp"
 #include "config/yaml_reader.hpp"
 #include "experiment/stage_check.hpp"
-#include "run/memory_watchdog.hpp"
 #include "purkinje/types/error.hpp"
+#include "run/memory_watchdog.hpp"
 
 namespace purkinje::app {
 
@@ -54,11 +55,7 @@ void scale_stiffness(YAML::Node arm, const YAML::Node& value, const SweepParamet
   YAML::Node k = arm["sea"]["stiffness_nm_per_rad"];
   if (!k.IsSequence())
     throw ConfigError(p.origin + ": parameters: " + p.key + ": expected the arm file to list sea.stiffness_nm_per_rad");
-  for (std::size_t j = 0; j < k.size(); ++j) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.9g", *scale * k[j].as<double>());
-    k[j] = YAML::Load(text);
-  }
+  for (std::size_t j = 0; j < k.size(); ++j) k[j] = YAML::Load(number_text(*scale * k[j].as<double>()));
 }
 
 std::string emit(const YAML::Node& root, const std::string& comment) {
