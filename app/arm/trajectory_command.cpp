@@ -176,12 +176,11 @@ int trajectory_command(const TrajectoryOptions& o) {
     write_rows(dir / (o.shape + "_xyz.txt"), xyz);
     const fs::path task_file = dir / (o.shape + ".yaml");
     std::ofstream(task_file, std::ios::trunc) << task_yaml(o, p, dir);
-    // The written task through the run's own reader and checks (7-joint arms: its columns).
+    // The written task through the run's own reader and checks.
     const TaskConfig task = load_task(task_file.string());
-    if (task.arm.joints.size() == kArmDof)
-      check_joint_limits(make_trajectory(task.position_path, task.velocity_path, task.sample_period_s,
-                                         task.samples_per_trial, task.segments),
-                         task);
+    check_joint_limits(make_trajectory(task.position_path, task.velocity_path, task.sample_period_s,
+                                       task.samples_per_trial, task.segments, task.arm.joints.size()),
+                       task);
     std::printf("%s: %zu samples (%zu per trial), IK error at most %.3g mm and %.3g mrad, within the joint and "
                 "velocity limits\n",
                 task_file.c_str(), p.position_rad.size(), p.cartesian.samples_per_segment,

@@ -239,7 +239,7 @@ std::vector<JointPlant> rule_joint_plants(const TaskConfig& circle, const TaskCo
   }
   for (const TaskConfig* t : {&circle, &eight}) {
     const Trajectory path = make_trajectory(t->position_path, t->velocity_path, t->sample_period_s,
-                                            t->samples_per_trial, t->segments);
+                                            t->samples_per_trial, t->segments, t->arm.joints.size());
     for (std::size_t k = 0; k < path.samples.size(); k += 10) {
       const JointVector m = dynamics.inertia_kgm2(path.samples[k].position_rad);
       for (std::size_t j = 0; j < plants.size(); ++j) {

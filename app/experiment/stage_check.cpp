@@ -15,7 +15,7 @@ StageCheck check_stage_controller(const std::string& task_file, const std::strin
   const TaskConfig task = load_task(task_file);
   if (!have_simulator()) return {};
   const Trajectory trajectory = make_trajectory(task.position_path, task.velocity_path, task.sample_period_s,
-                                                task.samples_per_trial, task.segments);
+                                                task.samples_per_trial, task.segments, task.arm.joints.size());
   const std::unique_ptr<InProcessArm> arm = make_in_process_arm(task.arm);
   const ControllerFactory factory(task, base_controller_config(arm->hardware(), task, trajectory));
   const std::uint64_t before = resident_bytes();

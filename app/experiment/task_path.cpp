@@ -10,7 +10,7 @@ namespace purkinje::app {
 TaskPath::TaskPath(const TaskConfig& task)
     : task_(task),
       trajectory_(make_trajectory(task.position_path, task.velocity_path, task.sample_period_s, task.samples_per_trial,
-                                  task.segments)),
+                                  task.segments, task.arm.joints.size())),
       fk_(make_forward_kinematics(task.arm)) {
   if (!fk_) throw NoSimulatorError("this build has no simulator: the experiment places its probes by the arm's kinematics");
   for (std::size_t k = 0; k < task.samples_per_trial; ++k) {

@@ -33,7 +33,7 @@ RunInput read_run_input(const RunOptions& requested) {
   if (o.trials) task.trials = *o.trials;
   if (o.seed) task.seed = *o.seed;
   in.trajectory = make_trajectory(task.position_path, task.velocity_path, task.sample_period_s,
-                                  task.samples_per_trial, task.segments);
+                                  task.samples_per_trial, task.segments, task.arm.joints.size());
   check_joint_limits(in.trajectory, task);
   if (in.resume) {
     try {

@@ -1,6 +1,8 @@
 #include "run/task_run.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <filesystem>
 
@@ -32,6 +34,17 @@ std::size_t aligned_delay_samples(const TaskConfig& task) {
   return static_cast<std::size_t>(std::lround(task.aligned_delay_s / task.sample_period_s));
 }
 
+// Columns of the telemetry: Baxter's short names (left_s0: s0) on Baxter's arm, else the URDF's.
+std::vector<std::string> joint_short_names(const std::vector<std::string>& joints) {
+  bool baxter = joints.size() <= kJointShortNames.size();
+  for (std::size_t j = 0; baxter && j < joints.size(); ++j) {
+    const std::string& s = kJointShortNames[j];
+    baxter = joints[j].size() >= s.size() && joints[j].compare(joints[j].size() - s.size(), s.size(), s) == 0;
+  }
+  if (!baxter) return joints;
+  return {kJointShortNames.begin(), kJointShortNames.begin() + static_cast<std::ptrdiff_t>(joints.size())};
+}
+
 }  // namespace
 
 TaskRun::TaskRun(RunInput input, RunHardware& hardware)
@@ -43,10 +56,10 @@ TaskRun::TaskRun(RunInput input, RunHardware& hardware)
       loop_config_(loop_config_of(in_, hw_)),
       loop_(*hw_.hardware, loop_config_),
       manager_(loop_),
-      metrics_(kMaeJoints, aligned_delay_samples(in_.task), in_.task.samples_per_trial),
+      metrics_(std::min(kMaeJoints, in_.trajectory.dof), aligned_delay_samples(in_.task), in_.task.samples_per_trial),
       observer_(metrics_, hw_.arm.get()),
       events_(loop_.ticks_done(), in_.task.samples_per_trial),
-      short_names_(kJointShortNames.begin(), kJointShortNames.begin() + in_.trajectory.dof) {
+      short_names_(joint_short_names(in_.task.arm.joints)) {
   loop_.set_torque_hold(hw_.torque_hold.get());
   register_controllers();
   manager_.set_loader([this](const std::string& path) { return factory_.make(path); });

@@ -147,7 +147,7 @@ void set_up(LoopBench& b, const BenchLoopOptions& options) {
   b.task = load_task(b.task_file);
   TaskConfig& task = b.task;
   b.trajectory = make_trajectory(task.position_path, task.velocity_path, task.sample_period_s, task.samples_per_trial,
-                                 task.segments);
+                                 task.segments, task.arm.joints.size());
   b.ticks = static_cast<std::uint64_t>(std::llround(options.seconds / task.sample_period_s));
   b.trials = std::max<std::uint64_t>(1, (b.ticks + task.samples_per_trial - 1) / task.samples_per_trial);
   b.segments = trial_segments(task.order, task.segments, b.trials, task.seed);

@@ -54,7 +54,7 @@ std::vector<JointVector> load_joint_samples(const std::string& path, std::size_t
     if (n == 0) continue;
     if (n != columns)
       throw ConfigError(path + ":" + std::to_string(line_no) + ": expected " + std::to_string(columns) +
-                        " columns (s0 s1 e0 e1 w0 w1 w2), got " + std::to_string(n));
+                        " columns (one per joint of the task's arm), got " + std::to_string(n));
     rows.push_back(row);
     if (line_numbers != nullptr) line_numbers->push_back(line_no);
   }
@@ -81,29 +81,33 @@ std::vector<JointVector> differentiate(const std::vector<JointVector>& x, std::s
 }
 
 Trajectory make_trajectory(const std::string& position_path, const std::string& velocity_path,
-                           double sample_period_s, std::size_t samples_per_segment, std::size_t segments) {
+                           double sample_period_s, std::size_t samples_per_segment, std::size_t segments,
+                           std::size_t dof) {
+  if (dof == 0 || dof > kMaxJoints)
+    throw ConfigError(position_path + ": expected an arm of 1.." + std::to_string(kMaxJoints) + " joints, got " +
+                      std::to_string(dof));
   const std::size_t needed = samples_per_segment * segments;
   std::vector<std::size_t> lines;
-  std::vector<JointVector> q = load_joint_samples(position_path, kArmDof, needed, &lines, needed);
+  std::vector<JointVector> q = load_joint_samples(position_path, dof, needed, &lines, needed);
   q.resize(needed);  // extra lines past the last segment are not part of the task
   lines.resize(needed);
   std::vector<JointVector> qd;
   if (velocity_path.empty()) {
-    qd = differentiate(q, samples_per_segment, sample_period_s, kArmDof);
+    qd = differentiate(q, samples_per_segment, sample_period_s, dof);
   } else {
-    qd = load_joint_samples(velocity_path, kArmDof, needed, nullptr, needed);
+    qd = load_joint_samples(velocity_path, dof, needed, nullptr, needed);
     qd.resize(needed);
   }
-  const std::vector<JointVector> qdd = differentiate(qd, samples_per_segment, sample_period_s, kArmDof);
+  const std::vector<JointVector> qdd = differentiate(qd, samples_per_segment, sample_period_s, dof);
 
   Trajectory t;
-  t.dof = kArmDof;
+  t.dof = dof;
   t.sample_period_s = sample_period_s;
   t.samples_per_segment = samples_per_segment;
   t.position_line = std::move(lines);
   t.samples.resize(needed);
   for (std::size_t i = 0; i < needed; ++i) {
-    t.samples[i].dof = kArmDof;
+    t.samples[i].dof = dof;
     t.samples[i].position_rad = q[i];
     t.samples[i].velocity_rad_s = qd[i];
     t.samples[i].acceleration_rad_s2 = qdd[i];

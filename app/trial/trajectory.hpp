@@ -10,6 +10,7 @@
 
 namespace purkinje::app {
 
+// Baxter's left arm, the shipped tasks' arm: its joints.
 inline constexpr std::size_t kArmDof = 7;
 // Short names in the files' column order (Baxter's left arm).
 inline const std::vector<std::string> kJointShortNames = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
@@ -18,7 +19,7 @@ inline constexpr std::size_t kMaeJoints = 6;
 
 struct TaskConfig;
 
-// A line of one sample: 7 numbers of at most 25 characters each and their blanks fit 200 bytes;
+// A line of one sample: 8 numbers of at most 25 characters each and their blanks fit 200 bytes;
 // 4096 leaves room for any spacing while bounding what one line can make the reader hold.
 inline constexpr std::size_t kMaxSampleLineBytes = 4096;
 // Samples read when the caller names no count: the task's largest trial (samples_per_trial).
@@ -51,9 +52,11 @@ struct Trajectory {
 std::vector<JointVector> differentiate(const std::vector<JointVector>& x, std::size_t segment_length,
                                        double period_s, std::size_t dof);
 
-// Velocity file optional (empty path): then velocity by finite differences; acceleration always so.
+// `dof` columns a line: one per joint of the task's arm (task.arm.joints.size()). Velocity file
+// optional (empty path): then velocity by finite differences; acceleration always so.
 Trajectory make_trajectory(const std::string& position_path, const std::string& velocity_path,
-                           double sample_period_s, std::size_t samples_per_segment, std::size_t segments);
+                           double sample_period_s, std::size_t samples_per_segment, std::size_t segments,
+                           std::size_t dof);
 
 // The paper's circle and eight, run on the real Baxter, step e1 at 1.79 rad/s: 1.19 x the
 // URDF's 1.5 rad/s, so the URDF figure is nominal. Above this multiple (a jump: a corrupt

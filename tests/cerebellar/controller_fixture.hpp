@@ -2,10 +2,23 @@
 #pragma once
 
 #include <cmath>
+#include <string>
 
 #include "purkinje/plugin_api/controller_interface.hpp"
 
 namespace purkinje::cerebellar::test {
+
+// The paper's six learned joints (w2 held) and its scales (Sec. II, eqs. 5-7), as Baxter's tasks state them.
+inline ParameterSet paper_params(const std::string& context = {}) {
+  ParameterSet p(context);
+  p.set_text("learned_joints", "s0 s1 e0 e1 w0 w1");
+  p.set_numbers("dcn_torque_nm_per_spike", {0.75, 1.0, 0.375, 0.5, 0.05, 0.05});
+  p.set_numbers("error_kp", {1.5, 2.0, 3.0, 2.0, 3.0, 3.0});
+  p.set_numbers("error_kv", {1.5, 1.0, 3.0, 1.0, 3.0, 0.5});
+  p.set_numbers("brake_kp", {20, 20, 20, 20, 3, 3});
+  p.set_numbers("brake_kd", {5, 5, 5, 5, 1, 1});
+  return p;
+}
 
 inline ControllerConfig baxter_config() {
   ControllerConfig c;
@@ -26,6 +39,7 @@ inline ControllerConfig baxter_config() {
     c.envelope.velocity_max_rad_s[j] = v_max[j];
     c.effort_limit_nm[j] = limit[j];
   }
+  c.params = paper_params();
   return c;
 }
 

@@ -14,6 +14,7 @@ namespace {
 
 using namespace purkinje;
 using namespace purkinje::cerebellar;
+using purkinje::cerebellar::test::paper_params;
 using purkinje::cerebellar::test::small_config;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -117,6 +118,60 @@ TEST(CerebellarController, HoldsW2WithAPdAndClipsToTheEffortLimit) {
   EXPECT_EQ(cmd.torque_nm[1], -50.0);
 }
 
+// One micro-complex per joint the task names, in its order; unnamed joints are held by the PD.
+TEST(CerebellarController, LearnsTheJointsItIsToldAndHoldsTheRest) {
+  ControllerConfig c = small_config();
+  c.params.set_text("learned_joints", "w0, s0");
+  c.params.set_numbers("error_kp", {1.0, 1.0});
+  c.params.set_numbers("error_kv", {1.0, 1.0});
+  c.params.set_numbers("dcn_torque_nm_per_spike", {0.05, 0.75});
+  c.params.set_numbers("brake_kp", {3, 20});
+  c.params.set_numbers("brake_kd", {1, 5});
+  const CerebellarSettings s = read_settings(c);
+  ASSERT_EQ(s.learned_joints, (std::vector<std::size_t>{4, 0}));
+  EXPECT_EQ(s.shape.joints, 2u);
+  EXPECT_DOUBLE_EQ(s.mf_ranges[0][0].min, -0.066);  // w0's envelope (sheet), first
+  EXPECT_DOUBLE_EQ(s.mf_ranges[1][0].min, -0.97);   // then s0's
+  CerebellarController ctl;
+  ctl.configure(c);
+  Arm arm(c);
+  arm.ref.position_rad = arm.state.position_rad;
+  arm.ref.position_rad[1] += 0.1;  // s1 is held now: 10 N m/rad x 0.1 rad
+  JointCommand cmd;
+  ASSERT_TRUE(ctl.activate(arm.state, cmd).is_ok());
+  UpdateInput in{0.0, 0.002, &arm.state, &arm.ref};
+  ASSERT_TRUE(ctl.update(in, cmd).is_ok());
+  EXPECT_NEAR(cmd.torque_nm[1], 10.0 * 0.1, 1e-12);
+}
+
+// Without `learned_joints` every joint of the arm learns: Baxter's seven, w2 included.
+TEST(CerebellarController, LearnsEveryJointByDefault) {
+  ControllerConfig c = small_config();
+  c.params = ParameterSet();
+  EXPECT_EQ(read_settings(c).shape.joints, 7u);
+  c.dof = 6;
+  EXPECT_EQ(read_settings(c).shape.joints, 6u);
+}
+
+TEST(CerebellarController, UnknownOrRepeatedLearnedJointIsRefused) {
+  const auto message = [](const std::string& names) {
+    ControllerConfig c = small_config();
+    c.params = ParameterSet("controllers.cerebellar");
+    c.params.set_text("learned_joints", names, "task.yaml:4:5");
+    try {
+      read_settings(c);
+    } catch (const ParameterError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message("s0 left_s1"), "controllers.cerebellar.learned_joints: expected joints of the arm "
+                                   "(s0 s1 e0 e1 w0 w1 w2), got 'left_s1'");
+  EXPECT_EQ(message("s0 s0"), "controllers.cerebellar.learned_joints: expected each joint once, got 's0' twice");
+  EXPECT_EQ(message(" "), "controllers.cerebellar.learned_joints: expected at least one joint of the arm "
+                          "(s0 s1 e0 e1 w0 w1 w2)");
+}
+
 TEST(CerebellarController, LearningOffKeepsTheWeights) {
   ControllerConfig c = small_config();
   c.params.set_flag("learning", false);
@@ -142,7 +197,7 @@ TEST(CerebellarController, SavedWeightsLoadThroughWeightsIn) {
 
 TEST(CerebellarController, BadParametersNameTheField) {
   ControllerConfig c = small_config();
-  c.params = ParameterSet("task.yaml");
+  c.params = paper_params("task.yaml");
   c.params.set_numbers("error_kp", {1, 2, 3}, "task.yaml:7:3");
   try {
     CerebellarController().configure(c);
@@ -167,7 +222,7 @@ TEST(CerebellarController, BadParametersNameTheField) {
 TEST(CerebellarController, FractionalOrHugeNetworkSizeIsRefusedNotCut) {
   const auto message = [](const char* key, double value) {
     ControllerConfig c = small_config();
-    c.params = ParameterSet("controllers.cerebellar");
+    c.params = paper_params("controllers.cerebellar");
     c.params.set_numbers(key, {value}, "task.yaml:9:5");
     try {
       read_settings(c);

@@ -39,7 +39,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const std::vector<double> upper = {1.70168, 1.047, 3.05418, 2.618, 3.059, 2.094, 3.059};
   try {
     // Two segments of two samples: the smallest task with a boundary and a step in each.
-    const Trajectory t = make_trajectory(path, "", 0.002, 2, 2);
+    const Trajectory t = make_trajectory(path, "", 0.002, 2, 2, kArmDof);
     for (const JointReference& s : t.samples)
       for (std::size_t j = 0; j < t.dof; ++j)
         if (!std::isfinite(s.position_rad[j]) || !std::isfinite(s.velocity_rad_s[j])) std::abort();

@@ -43,6 +43,8 @@ void CerebellarController::configure(const ControllerConfig& config) {
     throw ParameterError("cerebellar: pipeline: always needs 2 CPUs, and this process may use " +
                              std::to_string(cpus) + " (its affinity mask); use pipeline: auto or never");
   dof_ = config.dof;
+  micro_complex_.fill(kHeld);
+  for (std::size_t k = 0; k < s.learned_joints.size(); ++k) micro_complex_[s.learned_joints[k]] = k;
   effort_limit_nm_ = config.effort_limit_nm;
   seed_ = config.seed;
   check_machine_memory(s);
@@ -102,13 +104,15 @@ Status CerebellarController::update(const UpdateInput& input, JointCommand& comm
   const JointVector& qdot_sensed = afferent_qdot_.push(state.velocity_rad_s);
   const JointVector& q_cause = cause_q_.push(ref.position_rad);
   const JointVector& qdot_cause = cause_qdot_.push(ref.velocity_rad_s);
-  for (std::size_t j = 0; j < n; ++j)
-    error_[j] = s.error_kp[j] * (q_cause[j] - q_sensed[j]) + s.error_kv[j] * (qdot_cause[j] - qdot_sensed[j]);
-
-  step_q_des_ = ref.position_rad;
-  step_qdot_des_ = ref.velocity_rad_s;
-  step_q_sensed_ = q_sensed;
-  step_qdot_sensed_ = qdot_sensed;
+  // The network's inputs, one per micro-complex: the learned joints' states.
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t j = s.learned_joints[k];
+    error_[k] = s.error_kp[k] * (q_cause[j] - q_sensed[j]) + s.error_kv[k] * (qdot_cause[j] - qdot_sensed[j]);
+    step_q_des_[k] = ref.position_rad[j];
+    step_qdot_des_[k] = ref.velocity_rad_s[j];
+    step_q_sensed_[k] = q_sensed[j];
+    step_qdot_sensed_[k] = qdot_sensed[j];
+  }
   // Pipelined: this tick's step runs beside the arm's, and the torque arriving now is the
   // previous step's, through a line one step shorter: the same torque as stepping here.
   if (!worker_) step_network();
@@ -120,11 +124,11 @@ Status CerebellarController::update(const UpdateInput& input, JointCommand& comm
   for (std::size_t j = 0; j < dof_; ++j) {
     const double q = state.position_rad[j], qdot = state.velocity_rad_s[j];
     double tau = 0.0;
-    if (j < n) {
-      tau = arriving[j];
+    if (const std::size_t k = micro_complex_[j]; k < n) {
+      tau = arriving[k];
       // Supervisor: a brake acting only outside the working range.
-      if (q < s.working_min_rad[j]) tau += s.brake_kp[j] * (s.working_min_rad[j] - q) - s.brake_kd[j] * qdot;
-      if (q > s.working_max_rad[j]) tau += s.brake_kp[j] * (s.working_max_rad[j] - q) - s.brake_kd[j] * qdot;
+      if (q < s.working_min_rad[k]) tau += s.brake_kp[k] * (s.working_min_rad[k] - q) - s.brake_kd[k] * qdot;
+      if (q > s.working_max_rad[k]) tau += s.brake_kp[k] * (s.working_max_rad[k] - q) - s.brake_kd[k] * qdot;
     } else {
       tau = s.held_kp * (ref.position_rad[j] - q) + s.held_kd * (ref.velocity_rad_s[j] - qdot);
     }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 namespace purkinje::cerebellar {
@@ -13,13 +14,45 @@ constexpr double kBig = 1e9;
 // 2-4 GB must also hold the arm and the run.
 constexpr std::size_t kMaxSynapses = std::size_t{1} << 28;
 
-std::vector<double> first(std::vector<double> v, std::size_t n) {
-  v.resize(n);
+// The rule's factors (README, "Scales from the arm"): the paper's values on Baxter's s0..e1 (50 N m).
+constexpr double kErrorKpPerRad = 2.0;      // the paper's kp, 1.5-3 per rad
+constexpr double kErrorKvPerRadPerS = 1.0;  // the paper's kv, 0.5-3 per rad/s
+constexpr double kBrakeKpPerRad = 0.4;      // 20 N m/rad on a 50 N m joint
+constexpr double kBrakeKdSPerRad = 0.1;     // 5 N m s/rad on a 50 N m joint
+
+std::vector<double> scaled(std::vector<double> v, double factor) {
+  for (double& x : v) x *= factor;
   return v;
 }
 
 [[noreturn]] void fail(const ParameterSet& p, const std::string& key, const std::string& what) {
   throw ParameterError((p.context().empty() ? "" : p.context() + ".") + key + ": " + what);
+}
+
+// `learned_joints`: the arm's joints by name, blank- or comma-separated; default every joint.
+std::vector<std::size_t> learned_joints(const ControllerConfig& config) {
+  const ParameterSet& p = config.params;
+  std::vector<std::size_t> out;
+  if (!p.has("learned_joints")) {
+    for (std::size_t j = 0; j < config.dof; ++j) out.push_back(j);
+    return out;
+  }
+  std::string names = p.text("learned_joints", "");
+  std::replace(names.begin(), names.end(), ',', ' ');
+  std::istringstream words(names);
+  std::string known;
+  for (std::size_t j = 0; j < config.joint_names.size(); ++j) known += (j ? " " : "") + config.joint_names[j];
+  for (std::string name; words >> name;) {
+    const auto it = std::find(config.joint_names.begin(), config.joint_names.end(), name);
+    const auto j = static_cast<std::size_t>(it - config.joint_names.begin());
+    if (it == config.joint_names.end() || j >= config.dof)
+      fail(p, "learned_joints", "expected joints of the arm (" + known + "), got '" + name + "'");
+    if (std::find(out.begin(), out.end(), j) != out.end())
+      fail(p, "learned_joints", "expected each joint once, got '" + name + "' twice");
+    out.push_back(j);
+  }
+  if (out.empty()) fail(p, "learned_joints", "expected at least one joint of the arm (" + known + ")");
+  return out;
 }
 
 // Whole control periods in a delay.
@@ -83,11 +116,12 @@ CerebellarSettings read_settings(const ControllerConfig& config) {
   if (config.dof == 0 || config.dof > kMaxJoints)
     fail(p, "dof", "expected 1.." + std::to_string(kMaxJoints) + " joints, got " + std::to_string(config.dof));
   if (!(config.period_s > 0.0)) fail(p, "period_s", "expected a control period > 0 s");
-  const std::size_t n = std::min(config.dof, kPaperJoints);
   for (std::size_t j = 0; j < config.dof; ++j)
     if (!(config.effort_limit_nm[j] > 0.0))
       fail(p, "effort_limit_nm", "expected a torque limit > 0 N m for every joint, joint " + std::to_string(j) +
                                      " has " + std::to_string(config.effort_limit_nm[j]));
+  s.learned_joints = learned_joints(config);
+  const std::size_t n = s.learned_joints.size();
 
   s.shape.joints = n;
   s.shape.mf_per_variable = static_cast<std::size_t>(p.integer("mf_per_variable", 10, 1, 40));
@@ -137,10 +171,13 @@ CerebellarSettings read_settings(const ControllerConfig& config) {
   cf.centre_max = p.number("cf_centre_max", cf.centre_max, cf.centre_min, kBig);
   cf.burst_max = static_cast<int>(p.integer("cf_burst_max", cf.burst_max, 1, 100));
 
-  s.error_kp = p.numbers("error_kp", n, first({1.5, 2.0, 3.0, 2.0, 3.0, 3.0}, n), 0.0, kBig);
-  s.error_kv = p.numbers("error_kv", n, first({1.5, 1.0, 3.0, 1.0, 3.0, 0.5}, n), 0.0, kBig);
-  s.dcn_nm_per_spike =
-      p.numbers("dcn_torque_nm_per_spike", n, first({0.75, 1.0, 0.375, 0.5, 0.05, 0.05}, n), 0.0, kBig);
+  // The scales' defaults from the arm (README, "Scales from the arm"); a task may state the paper's.
+  std::vector<double> limit_nm(n);
+  for (std::size_t k = 0; k < n; ++k) limit_nm[k] = config.effort_limit_nm[s.learned_joints[k]];
+  s.error_kp = p.numbers("error_kp", n, std::vector<double>(n, kErrorKpPerRad), 0.0, kBig);
+  s.error_kv = p.numbers("error_kv", n, std::vector<double>(n, kErrorKvPerRadPerS), 0.0, kBig);
+  s.dcn_nm_per_spike = p.numbers("dcn_torque_nm_per_spike", n,
+                                 scaled(limit_nm, 1.0 / static_cast<double>(s.shape.cells_per_side)), 0.0, kBig);
   s.dcn_window_steps = static_cast<std::size_t>(p.integer("dcn_window_steps", 15, 1, 100'000));
   s.afferent_delay_steps = delay_steps(p, "afferent_delay_s", 0.05, config.period_s);
   s.efferent_delay_steps = delay_steps(p, "efferent_delay_s", 0.05, config.period_s);
@@ -150,9 +187,10 @@ CerebellarSettings read_settings(const ControllerConfig& config) {
   const double min_span = p.number("mf_min_span", 0.02, 1e-9, kBig);
   const ReferenceEnvelope& env = config.envelope;
   std::vector<FieldRange> env_q(n), env_qdot(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    env_q[j] = envelope_range(env.position_min_rad[j], env.position_max_rad[j], min_span);
-    env_qdot[j] = envelope_range(env.velocity_min_rad_s[j], env.velocity_max_rad_s[j], min_span);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t j = s.learned_joints[k];
+    env_q[k] = envelope_range(env.position_min_rad[j], env.position_max_rad[j], min_span);
+    env_qdot[k] = envelope_range(env.velocity_min_rad_s[j], env.velocity_max_rad_s[j], min_span);
   }
   const auto q = ranges(p, "mf_q_min", "mf_q_max", env_q);
   const auto qdot_des = ranges(p, "mf_qdot_des_min", "mf_qdot_des_max", env_qdot);
@@ -166,8 +204,8 @@ CerebellarSettings read_settings(const ControllerConfig& config) {
   s.mf_ranges.resize(n);
   for (std::size_t j = 0; j < n; ++j) s.mf_ranges[j] = {q[j], q[j], qdot_des[j], qdot_act[j]};
 
-  s.brake_kp = p.numbers("brake_kp", n, first({20, 20, 20, 20, 3, 3}, n), 0.0, kBig);
-  s.brake_kd = p.numbers("brake_kd", n, first({5, 5, 5, 5, 1, 1}, n), 0.0, kBig);
+  s.brake_kp = p.numbers("brake_kp", n, scaled(limit_nm, kBrakeKpPerRad), 0.0, kBig);
+  s.brake_kd = p.numbers("brake_kd", n, scaled(limit_nm, kBrakeKdSPerRad), 0.0, kBig);
   const auto working = ranges(p, "working_min_rad", "working_max_rad", env_q);
   for (const FieldRange& r : working) {
     s.working_min_rad.push_back(r.min);

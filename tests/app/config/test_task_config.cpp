@@ -22,6 +22,12 @@ const std::string kTasks = std::string(PURKINJE_SOURCE_DIR) + "/config/tasks/";
 
 // circle.yaml with absolute paths (so a copy in a temp dir still finds its files) and a
 // line replaced: a user's one-line mistake.
+// The shipped circle's cerebellar parameters, as config/tasks/circle.yaml states them.
+const std::string kCircleCerebellar =
+    "  cerebellar:\n    pipeline: auto\n    learned_joints: \"left_s0 left_s1 left_e0 left_e1 left_w0 left_w1\"\n"
+    "    dcn_torque_nm_per_spike: [0.75, 1.0, 0.375, 0.5, 0.05, 0.05]\n    error_kp: [1.5, 2.0, 3.0, 2.0, 3.0, 3.0]\n"
+    "    error_kv: [1.5, 1.0, 3.0, 1.0, 3.0, 0.5]\n    brake_kp: [20, 20, 20, 20, 3, 3]\n    brake_kd: [5, 5, 5, 5, 1, 1]";
+
 std::string circle_with(const TempDir& dir, const std::string& from, const std::string& to) {
   std::string text = read_text(kTasks + "circle.yaml");
   const auto replace = [&](const std::string& a, const std::string& b) {
@@ -218,7 +224,7 @@ TEST(TaskConfig, PerturbationWithAnUnknownParameterIsAnError) {
 
 TEST(TaskConfig, ControllerParametersKeepTheirKindAndOrigin) {
   TempDir dir;
-  const std::string path = circle_with(dir, "  cerebellar: {pipeline: auto}",
+  const std::string path = circle_with(dir, kCircleCerebellar,
                                        "  cerebellar:\n    alpha: [0.75, 1.0]\n    ltp: 0.002\n"
                                        "    mode: fast\n    plastic: true");
   const TaskConfig task = load_task(path);
@@ -368,7 +374,7 @@ TEST(TaskConfigBadInput, NegativeBlockStartNamesTheRange) {
 }
 
 TEST(TaskConfigBadInput, ControllerParameterMappingIsNotAValue) {
-  expect_task_error("  cerebellar: {pipeline: auto}", "  cerebellar: {alpha: {a: 1}}", "alpha", 23,
+  expect_task_error(kCircleCerebellar, "  cerebellar: {alpha: {a: 1}}", "alpha", 23,
                     "controllers.cerebellar.alpha: expected a number, a list of numbers, a string or true/false, "
                     "got a mapping");
 }

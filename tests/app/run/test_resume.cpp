@@ -91,9 +91,9 @@ std::string task_yaml(int cells_per_side) {
   std::string text = read_text(kSource + "/config/tasks/circle.yaml");
   text = std::regex_replace(text, std::regex(R"(\.\./)"), kSource + "/config/");
   text = std::regex_replace(text, std::regex(R"(count: 500[^\n]*)"), "count: " + std::to_string(kTrials));
-  text = std::regex_replace(text, std::regex(R"(  cerebellar: \{pipeline: auto\})"),
-                            "  cerebellar: {pipeline: auto, mf_per_variable: 3, cells_per_side: " +
-                                std::to_string(cells_per_side) + "}");
+  text = std::regex_replace(text, std::regex(R"(  cerebellar:\n    pipeline: auto\n)"),
+                            "  cerebellar:\n    pipeline: auto\n    mf_per_variable: 3\n    cells_per_side: " +
+                                std::to_string(cells_per_side) + "\n");
   EXPECT_NE(text.find("cells_per_side"), std::string::npos) << "circle.yaml's cerebellar line changed";
   return text + "checkpoint: {every_trials: " + std::to_string(kEvery) + "}\n";
 }

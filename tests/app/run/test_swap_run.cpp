@@ -110,7 +110,7 @@ struct SwapRun {
   explicit SwapRun(HardwareInterface& hw)
       : task(load_task(kCircle)),
         trajectory(make_trajectory(task.position_path, task.velocity_path, task.sample_period_s,
-                                   task.samples_per_trial, task.segments)),
+                                   task.samples_per_trial, task.segments, task.arm.joints.size())),
         reference(trajectory, trial_segments(task.order, task.segments, 3, task.seed)),
         loop(hw, {1.0 / task.sample_period_s, ClockMode::kLockstep}),
         manager(loop) {

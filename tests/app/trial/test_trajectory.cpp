@@ -30,7 +30,25 @@ std::string load_error(const std::string& path, std::size_t min_samples = 1) {
 TEST(Trajectory, WrongColumnCountNamesFileAndLine) {
   TempDir dir;
   const std::string path = dir.write("t.txt", "1 2 3 4 5 6 7\n1 2 3 4 5 6\n");
-  EXPECT_EQ(load_error(path), path + ":2: expected 7 columns (s0 s1 e0 e1 w0 w1 w2), got 6");
+  EXPECT_EQ(load_error(path), path + ":2: expected 7 columns (one per joint of the task's arm), got 6");
+}
+
+// A six-joint arm's task: six columns a line; Baxter's seven are refused, naming file, line and count.
+TEST(Trajectory, ReadsAsManyColumnsAsTheArmHasJoints) {
+  TempDir dir;
+  const std::string six = dir.write("six.txt", "0.1 0.2 0.3 0.4 0.5 0.6\n0.1 0.2 0.3 0.4 0.5 0.7\n");
+  const Trajectory t = make_trajectory(six, "", 0.002, 2, 1, 6);
+  EXPECT_EQ(t.dof, 6u);
+  EXPECT_EQ(t.samples[1].dof, 6u);
+  EXPECT_DOUBLE_EQ(t.samples[1].position_rad[5], 0.7);
+  EXPECT_NEAR(t.samples[0].velocity_rad_s[5], 0.1 / 0.002, 1e-9);  // one-sided: (0.7 - 0.6) / 2 ms
+  const std::string seven = dir.write("seven.txt", "1 2 3 4 5 6 7\n");
+  try {
+    make_trajectory(seven, "", 0.002, 1, 1, 6);
+    FAIL() << "read 7 columns for a 6-joint arm";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), seven + ":1: expected 6 columns (one per joint of the task's arm), got 7");
+  }
 }
 
 TEST(Trajectory, NonNumberNamesLineAndColumn) {
@@ -100,7 +118,7 @@ TEST(Trajectory, SegmentBoundariesAreNotDifferentiatedAcross) {
 TEST(Trajectory, CircleLoadsWithVelocitiesAndEnvelope) {
   const Trajectory t = make_trajectory(kTrajectories + "horizontalCircle_1000samples_2seconds_r12_position.txt",
                                        kTrajectories + "horizontalCircle_1000samples_2seconds_r12_velocity.txt",
-                                       0.002, 1000, 1);
+                                       0.002, 1000, 1, kArmDof);
   ASSERT_EQ(t.samples.size(), 1000u);
   EXPECT_EQ(t.segments(), 1u);
   EXPECT_DOUBLE_EQ(t.sample(0, 0).position_rad[0], -0.76252975);  // the file's first value
@@ -116,8 +134,8 @@ TEST(Trajectory, CircleLoadsWithVelocitiesAndEnvelope) {
 TEST(Trajectory, VelocityFromPositionsAgreesWithThePublishedVelocity) {
   const std::string q = kTrajectories + "horizontalCircle_1000samples_2seconds_r12_position.txt";
   const Trajectory published =
-      make_trajectory(q, kTrajectories + "horizontalCircle_1000samples_2seconds_r12_velocity.txt", 0.002, 1000, 1);
-  const Trajectory derived = make_trajectory(q, "", 0.002, 1000, 1);
+      make_trajectory(q, kTrajectories + "horizontalCircle_1000samples_2seconds_r12_velocity.txt", 0.002, 1000, 1, kArmDof);
+  const Trajectory derived = make_trajectory(q, "", 0.002, 1000, 1, kArmDof);
   // e1 swings over ~1.2 rad at up to ~1.8 rad/s; central differences at 2 ms agree to a few %.
   double max_published = 0.0, max_diff = 0.0;
   for (std::size_t k = 1; k + 1 < 1000; ++k) {
@@ -132,7 +150,7 @@ TEST(Trajectory, VelocityFromPositionsAgreesWithThePublishedVelocity) {
 // Two samples 2 ms apart, e1 (column 4) moving by `step_rad`: a step of step_rad / 0.002 rad/s.
 Trajectory two_samples(const TempDir& dir, double step_rad, std::size_t samples_per_segment = 2) {
   const std::string path = dir.write("step.txt", "0 0 0 0 0 0 0\n\n0 0 0 " + std::to_string(step_rad) + " 0 0 0\n");
-  return make_trajectory(path, "", 0.002, samples_per_segment, 2 / samples_per_segment);
+  return make_trajectory(path, "", 0.002, samples_per_segment, 2 / samples_per_segment, kArmDof);
 }
 
 const std::vector<std::string> kBaxterLeft = {"left_s0", "left_s1", "left_e0", "left_e1",
@@ -171,7 +189,7 @@ TEST(TrajectoryVelocity, SegmentBoundariesAreNotSteps) {
   TempDir dir;
   // Two 1-sample segments: the jump between them is a new movement, which the approach ramps to.
   const std::string path = dir.write("step.txt", "0 0 0 0 0 0 0\n0 0 0 1 0 0 0\n");
-  const Trajectory t = make_trajectory(path, "", 0.002, 1, 2);
+  const Trajectory t = make_trajectory(path, "", 0.002, 1, 2, kArmDof);
   EXPECT_EQ(velocity_error(t, path), "");
 }
 
@@ -181,7 +199,7 @@ TEST(TrajectoryVelocity, ThePapersTasksPass) {
   for (const char* name : {"circle.yaml", "eight.yaml", "target_reaching.yaml", "unseen.yaml"}) {
     const TaskConfig task = load_task(std::string(PURKINJE_SOURCE_DIR) + "/config/tasks/" + name);
     const Trajectory t = make_trajectory(task.position_path, task.velocity_path, task.sample_period_s,
-                                         task.samples_per_trial, task.segments);
+                                         task.samples_per_trial, task.segments, task.arm.joints.size());
     EXPECT_NO_THROW(check_joint_limits(t, task)) << name;
   }
 }
@@ -195,7 +213,7 @@ Trajectory last_e1_at(const TempDir& dir, double last_e1) {
   std::string text;
   for (int k = 0; k < 999; ++k) text += "-0.7 -0.2 0 1.0 0 0.5 0\n";
   text += "-0.7 -0.2 0 " + std::to_string(last_e1) + " 0 0.5 0\n";
-  return make_trajectory(dir.write("e1.txt", text), "", 0.002, 1000, 1);
+  return make_trajectory(dir.write("e1.txt", text), "", 0.002, 1000, 1, kArmDof);
 }
 
 std::string position_error(const Trajectory& t) {

@@ -3,6 +3,7 @@
 // supervisor brake, and a PD holding the joints the paper does not learn (w2 on).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -48,7 +49,7 @@ class CerebellarController final : public Controller {
   const CerebellarSettings& settings() const noexcept { return settings_; }
   // Whether the network steps on a second core (the `pipeline` parameter, resolved at configure).
   bool pipelined() const noexcept { return worker_ != nullptr; }
-  // Last step's instructive signal and network torque (before the efferent delay).
+  // Last step's instructive signal and network torque (before the efferent delay), per micro-complex.
   const JointVector& error() const noexcept { return error_; }
   const JointVector& network_torque_nm() const noexcept { return settle(), network_torque_nm_; }
 
@@ -62,6 +63,9 @@ class CerebellarController final : public Controller {
 
   CerebellarSettings settings_;
   std::size_t dof_ = 0;
+  // Each arm joint's micro-complex (its index in settings_.learned_joints), kHeld for a held joint.
+  static constexpr std::size_t kHeld = kMaxJoints;
+  std::array<std::size_t, kMaxJoints> micro_complex_{};
   JointVector effort_limit_nm_{};
   std::uint64_t seed_ = 0;
   std::unique_ptr<CerebellumEngine> network_;

@@ -15,8 +15,6 @@
 
 namespace purkinje::cerebellar {
 
-// The paper drives six joints (s0..w1); joints past these are held by a PD.
-inline constexpr std::size_t kPaperJoints = 6;
 
 // `pipeline`: the network's step on a second core, in parallel with the arm's. The step
 // for tick k only needs the afferent-delayed state and its torque is due one efferent
@@ -28,6 +26,9 @@ enum class PipelineMode {
 };
 
 struct CerebellarSettings {
+  // The arm's joints the network learns, one micro-complex each (`learned_joints`, default
+  // all; the paper's Baxter: s0..w1); the others are held by a PD.
+  std::vector<std::size_t> learned_joints;
   NetworkShape shape;
   NetworkParams network;
   ClimbingFibreParams climbing;
