@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "config/config_paths.hpp"
+#include "config/task_config.hpp"
 #include "purkinje/cerebellar/cerebellar_controller.hpp"
 #include "purkinje/cerebellar/mossy_fibre_encoder.hpp"
 #include "purkinje/cerebellar/xoshiro.hpp"
@@ -44,11 +45,14 @@ TickTimes percentiles(std::vector<double> us) {
 
 ControllerConfig bench_config(const std::vector<JointVector>& q, const std::vector<JointVector>& qdot,
                               const CerebellumBenchOptions& o) {
+  // The circle task's own network: its learned joints (the paper's six) and stated scales.
+  const app::TaskConfig circle = app::load_task(app::config_file("tasks/circle.yaml"));
   ControllerConfig c;
   c.dof = kArmJoints;
   c.period_s = 0.002;
   c.seed = o.seed;
-  c.joint_names = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
+  c.joint_names = circle.arm.joints;
+  c.params = circle.parameters_for("cerebellar");
   const double limit_nm[] = {50, 50, 50, 50, 15, 15, 15};  // Baxter's joint torque limits
   for (std::size_t j = 0; j < kArmJoints; ++j) {
     double lo = q[0][j], hi = q[0][j], vlo = qdot[0][j], vhi = qdot[0][j];
