@@ -28,9 +28,9 @@ void write_file_atomically(const std::string& path, const std::string& bytes);
 // fsyncs a file already written (e.g. by a plugin's save_state) and its folder.
 void sync_file_and_folder(const std::string& path);
 
-// A file the task names (the arm, its URDF, the trajectories), by role: a run resumed on
+// A file the task names (the arm, its URDF and identified dynamics, the trajectories), by role: a run resumed on
 // another arm or trajectory would splice two experiments into one trials.csv.
-inline constexpr const char* kRunInputRoles[] = {"arm", "urdf", "position", "velocity"};
+inline constexpr const char* kRunInputRoles[] = {"arm", "urdf", "dynamics", "position", "velocity"};
 struct RunInputFile {
   std::string role;  // arm | urdf | position | velocity
   std::string path;  // absolute

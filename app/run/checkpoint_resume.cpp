@@ -29,7 +29,9 @@ std::string telemetry_text(const RunOptions& o) {
 std::vector<RunInputFile> input_files_of(const TaskConfig& task) {
   std::vector<RunInputFile> files;
   const std::pair<const char*, std::string> named[] = {
-      {"arm", task.arm_file}, {"urdf", task.arm.urdf_path}, {"position", task.position_path}, {"velocity", task.velocity_path}};
+      {"arm", task.arm_file},           {"urdf", task.arm.urdf_path},
+      {"dynamics", task.arm.dynamics ? task.arm.dynamics->source : ""},
+      {"position", task.position_path}, {"velocity", task.velocity_path}};
   for (const auto& [role, path] : named)
     if (!path.empty()) files.push_back({role, fs::absolute(path).string(), file_fnv1a64(path)});
   return files;

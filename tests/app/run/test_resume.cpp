@@ -336,6 +336,34 @@ TEST_F(ChangedInput, AnArmOrTrajectoryFileChangedSinceTheRunStartedIsRefused) {
   EXPECT_EQ(value_of(record, "input_urdf").substr(17), kSource + "/config/baxter/baxter.urdf");
 }
 
+// The arm file names its identified dynamics by path: an edited parameter file moves the arm as
+// surely as an edited arm file, and is refused the same way.
+class ChangedDynamics : public Resume {
+ protected:
+  void SetUp() override {
+    out_ = dir_.path() / "run";
+    dynamics_ = dir_.write("identified.yaml", read_text(kSource + "/config/arm/identified/baxter_left.yaml"));
+    std::string arm = read_text(kSource + "/config/arm/baxter_left_identified.yaml");
+    arm = std::regex_replace(arm, std::regex(R"(urdf: \.\./)"), "urdf: " + kSource + "/config/");
+    arm = std::regex_replace(arm, std::regex("dynamics: [^\n]*"), "dynamics: " + dynamics_);
+    const std::string arm_file = dir_.write("arm.yaml", arm);
+    task_ = dir_.write("task.yaml", std::regex_replace(task_yaml(5), std::regex("\narm: [^\n]*"), "\narm: " + arm_file));
+    ASSERT_NO_FATAL_FAILURE(start_and_kill(SIGTERM));
+  }
+  std::string dynamics_;
+};
+
+TEST_F(ChangedDynamics, AnIdentifiedDynamicsFileChangedSinceTheRunStartedIsRefused) {
+  const std::string record = read_text(out_ / "run-record.txt");
+  EXPECT_EQ(value_of(record, "input_dynamics").substr(17), dynamics_);
+  const std::string dynamics = read_text(dynamics_);
+  std::ofstream(dynamics_, std::ios::app) << "# edited\n";
+  EXPECT_EQ(resume_error(), "purkinje: --resume: " + dynamics_ + ": the dynamics file changed since the run in " +
+                                out_.string() + " started (fnv1a64 " + hex64(fnv1a64(dynamics + "# edited\n")) +
+                                ", the run's " + value_of(record, "input_dynamics").substr(0, 16) +
+                                "): restore it, or start a new run");
+}
+
 TEST(CheckpointKey, ABadValueNamesFileLineAndTheExpectedForm) {
   TempDir dir;
   const std::string task = dir.write("task.yaml", std::regex_replace(task_yaml(5), std::regex("every_trials: 2"),
