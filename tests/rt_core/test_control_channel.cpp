@@ -141,6 +141,19 @@ TEST_F(ControlChannelTest, TheSocketArrivesUnderItsNameAlreadyPrivate) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 0);  // the staging folder is gone
 }
 
+// A server killed between making its staging folder and removing it left `.ctlXXXXXX` behind
+// (empty, or holding its socket): the next server of the folder clears it.
+TEST_F(ControlChannelTest, AStagingFolderADeadServerLeftIsClearedByTheNext) {
+  fs::create_directory(dir_ + "/.ctlAbC123");
+  fs::create_directory(dir_ + "/.ctlZz9876");
+  std::ofstream(dir_ + "/.ctlZz9876/s") << "";
+  fs::create_directory(dir_ + "/.ctl-not-ours");  // another name: left alone
+  { ControlChannel channel(manager_, socket_); }
+  EXPECT_FALSE(fs::exists(dir_ + "/.ctlAbC123"));
+  EXPECT_FALSE(fs::exists(dir_ + "/.ctlZz9876"));
+  EXPECT_TRUE(fs::exists(dir_ + "/.ctl-not-ours"));
+}
+
 TEST_F(ControlChannelTest, ErrorsAreOneJsonLineNamingTheProblem) {
   ControlChannel channel(manager_, socket_);
   const std::string unknown = control_request(socket_, "switch cerebellum");

@@ -71,11 +71,24 @@ bool rename_no_replace(const std::string& from, const std::string& to) {
   return errno == EINVAL && ::lstat(to.c_str(), &st) != 0 && ::rename(from.c_str(), to.c_str()) == 0;
 }
 
+// A staging folder a dead server left (killed between mkdtemp and rmdir): the caller holds the
+// run folder's lock, so no live server stages there now.
+void remove_stale_staging(const std::filesystem::path& parent) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(parent, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() != 10 || name.compare(0, 4, ".ctl") != 0 || !entry.is_directory(ec) || entry.is_symlink(ec)) continue;
+    ::unlink((entry.path() / "s").c_str());
+    ::rmdir(entry.path().c_str());
+  }
+}
+
 }  // namespace
 
 int listen_private(const std::string& path, int backlog) {
   address_of(path);
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  remove_stale_staging(parent.empty() ? std::filesystem::path(".") : parent);
   std::string folder = ((parent.empty() ? std::filesystem::path(".") : parent) / ".ctlXXXXXX").string();
   if (::mkdtemp(folder.data()) == nullptr)  // mode 0700: nobody else reaches what is inside
     throw ResourceError(path + ": cannot make a private folder beside it: " + errno_text());
