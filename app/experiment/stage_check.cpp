@@ -2,7 +2,6 @@
 
 #include <memory>
 
-#include "config/task_config.hpp"
 #include "purkinje/types/error.hpp"
 #include "run/controller_factory.hpp"
 #include "run/memory_watchdog.hpp"
@@ -11,8 +10,7 @@
 
 namespace purkinje::app {
 
-StageCheck check_stage_controller(const std::string& task_file, const std::string& controller) {
-  const TaskConfig task = load_task(task_file);
+StageCheck check_stage_controller(const TaskConfig& task, const std::string& controller) {
   if (!have_simulator()) return {};
   const Trajectory trajectory = make_trajectory(task.position_path, task.velocity_path, task.sample_period_s,
                                                 task.samples_per_trial, task.segments, task.arm.joints.size());

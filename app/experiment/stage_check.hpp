@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <string>
 
+#include "config/task_config.hpp"
+
 namespace purkinje::app {
 
 struct StageCheck {
@@ -14,7 +16,8 @@ struct StageCheck {
   std::uint64_t controller_bytes = 0;  // resident growth while the controller was configured
 };
 
-// Throws ConfigError (the task file's, or the plugin's refusal naming `controllers.<name>.<key>`).
-StageCheck check_stage_controller(const std::string& task_file, const std::string& controller);
+// `task` as load_task read it; `controller` empty: the task's own. Throws ConfigError (its
+// trajectory's, or the plugin's refusal naming `controllers.<name>.<key>`).
+StageCheck check_stage_controller(const TaskConfig& task, const std::string& controller);
 
 }  // namespace purkinje::app

@@ -184,24 +184,27 @@ std::uint64_t check_points(const SweepPlan& sp, const StageWriter& writer) {
   std::uint64_t controller_bytes = 0;
   bool configured = false;
   // The files first (a typo is found at once), then the controllers (each configure allocates its network).
-  for (const bool configure : {false, true})
-    for (std::size_t i = 0; i < sp.points.size(); ++i) {
-      if (configure && i > 0 && !varies_controller(sp.sweep)) break;
-      const StageText text = writer.text(sp.points[i], sp.seeds.front(), scratch);
-      std::ofstream((scratch / "task.yaml").string()) << text.task_yaml;
-      if (!text.arm_yaml.empty()) std::ofstream((scratch / "arm.yaml").string()) << text.arm_yaml;
-      try {
-        if (!configure) {
-          load_task((scratch / "task.yaml").string());
-          continue;
-        }
-        const StageCheck c = check_stage_controller((scratch / "task.yaml").string(), sp.sweep.controller);
-        configured = configured || c.configured;
-        controller_bytes = std::max(controller_bytes, c.controller_bytes);
-      } catch (const ConfigError& e) {
-        refuse_point(sp, i, scratch, e.what());
-      }
+  std::vector<TaskConfig> tasks;
+  for (std::size_t i = 0; i < sp.points.size(); ++i) {
+    const StageText text = writer.text(sp.points[i], sp.seeds.front(), scratch);
+    std::ofstream((scratch / "task.yaml").string()) << text.task_yaml;
+    if (!text.arm_yaml.empty()) std::ofstream((scratch / "arm.yaml").string()) << text.arm_yaml;
+    try {
+      tasks.push_back(load_task((scratch / "task.yaml").string()));
+    } catch (const ConfigError& e) {
+      refuse_point(sp, i, scratch, e.what());
     }
+  }
+  const std::size_t to_configure = varies_controller(sp.sweep) ? tasks.size() : std::min<std::size_t>(tasks.size(), 1);
+  for (std::size_t i = 0; i < to_configure; ++i) {
+    try {
+      const StageCheck c = check_stage_controller(tasks[i], sp.sweep.controller);
+      configured = configured || c.configured;
+      controller_bytes = std::max(controller_bytes, c.controller_bytes);
+    } catch (const ConfigError& e) {
+      refuse_point(sp, i, scratch, e.what());
+    }
+  }
   return configured ? program_bytes + controller_bytes : 0;
 }
 
