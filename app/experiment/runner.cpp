@@ -76,14 +76,12 @@ pid_t spawn(const std::string& program, const std::vector<std::string>& args, co
 // when it ended, tells whether it finished.
 StageOutcome outcome_in_stage_folder(const std::string& name, const std::string& out_dir) {
   StageOutcome o{name, false, -1, "", "not run (no record in stages.csv)", 0.0};
-  std::ifstream in((fs::path(out_dir) / name / "exit_code").string());
-  std::string code;
-  double wall_s = 0.0;
-  if (in >> code >> wall_s && code == "0") {
+  const std::optional<StageExitCode> ended = read_stage_exit_code((fs::path(out_dir) / name).string());
+  if (ended && ended->code == "0") {
     o.ok = true;
     o.exit_code = 0;
     o.why.clear();
-    o.wall_s = wall_s;
+    o.wall_s = ended->wall_s;
   }
   return o;
 }
@@ -312,6 +310,14 @@ std::map<std::string, StageOutcome> read_outcomes(const std::string& out_dir) {
   return by_name;
 }
 }  // namespace
+
+std::optional<StageExitCode> read_stage_exit_code(const std::string& stage_dir) {
+  std::ifstream in((fs::path(stage_dir) / "exit_code").string());
+  if (!in) return std::nullopt;
+  StageExitCode e;
+  in >> e.code >> e.wall_s;
+  return e;
+}
 
 std::vector<StageOutcome> finished_stages(const Plan& plan, const std::string& out_dir) {
   const std::map<std::string, StageOutcome> recorded = read_outcomes(out_dir);

@@ -5,6 +5,7 @@
 
 #include <signal.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,15 @@ class StopOnSignal {
  private:
   struct sigaction old_int_ {}, old_term_ {}, old_hup_ {};
 };
+
+// <stage>/exit_code, a stage's last act ("CODE SECONDS", CODE `not-run` when the stage it starts
+// from failed), written atomically by the local runner and by the Slurm batch script; nothing
+// when the stage has not ended.
+struct StageExitCode {
+  std::string code;
+  double wall_s = 0.0;
+};
+std::optional<StageExitCode> read_stage_exit_code(const std::string& stage_dir);
 
 // <out>/stages.csv: each stage's outcome and the experiment's wall time, so --report-only can
 // rewrite the report later; finished_stages reads it back (a stage it lacks: the exit_code file

@@ -192,11 +192,11 @@ class SlurmStages {
   // Reads <stage>/exit_code of each stage still out; notes each that came back.
   void collect(StageProgress& progress) {
     for (std::size_t i = 0; i < plan_.stages.size(); ++i) {
-      if (!waiting_[i] || !fs::exists(dir(i) / "exit_code")) continue;
-      std::istringstream in(read_all(dir(i) / "exit_code"));
-      std::string code;
-      double wall_s = 0.0;
-      in >> code >> wall_s;
+      if (!waiting_[i]) continue;
+      const std::optional<StageExitCode> ended = read_stage_exit_code(dir(i).string());
+      if (!ended) continue;
+      const std::string& code = ended->code;
+      const double wall_s = ended->wall_s;
       StageOutcome& o = outcomes_[i];
       waiting_[i] = false;
       o.wall_s = wall_s;
