@@ -1,9 +1,9 @@
 #include "config/arm_config_file.hpp"
 
 #include <filesystem>
-#include <sstream>
 
 #include "config/identified_dynamics_file.hpp"
+#include "config/number_text.hpp"
 #include "config/path_util.hpp"
 #include "config/yaml_reader.hpp"
 
@@ -12,12 +12,6 @@ namespace {
 
 // A rotor below this would make the rotor-on-spring mode too fast for any integrator step.
 constexpr double kMinRotorInertiaKgm2 = 1e-6;
-
-std::string compact(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
 
 }  // namespace
 
@@ -49,7 +43,7 @@ sim::ArmConfig load_arm_config(const std::string& path) {
     if (k[i] > 0.0 && inertia[i] < kMinRotorInertiaKgm2)
       throw ConfigError(sea.origin("rotor_inertia_kgm2") + ": sea.rotor_inertia_kgm2[" + std::to_string(i) + "] (" +
                         arm.joints[i] + "): expected a number in [1e-06, 100] for a joint with a spring (stiffness > 0; "
-                        "0 only for a rigid joint), got " + compact(inertia[i]));
+                        "0 only for a rigid joint), got " + number_text(inertia[i], 6));
   sea.reject_unknown_keys();
   arm.sea.resize(dof);
   for (std::size_t i = 0; i < dof; ++i) arm.sea[i] = {k[i], inertia[i], damping[i]};
