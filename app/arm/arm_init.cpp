@@ -65,7 +65,7 @@ std::vector<JointVector> inertia_poses(const sim::Chain& chain) {
   return poses;
 }
 
-std::vector<JointPlant> joint_plants(const ArmDraft& d) {
+std::vector<JointPlant> joint_plants(const ArmDraft& d, const std::vector<JointVector>& poses) {
   sim::ArmConfig arm;
   arm.urdf_path = d.options.urdf_path;
   arm.base_link = d.options.base_link;
@@ -79,7 +79,7 @@ std::vector<JointPlant> joint_plants(const ArmDraft& d) {
     plants[j].link_damping_nms_per_rad = dynamics.damping_nms_per_rad[j];
     plants[j].link_inertia_min_kgm2 = 1e300;
   }
-  for (const JointVector& q : inertia_poses(d.chain)) {
+  for (const JointVector& q : poses) {
     const JointVector m = dynamics.inertia_kgm2(q);
     for (std::size_t j = 0; j < plants.size(); ++j) {
       plants[j].link_inertia_min_kgm2 = std::min(plants[j].link_inertia_min_kgm2, m[j]);
@@ -110,8 +110,9 @@ ArmDraft draft_arm(const ArmInitOptions& options) {
     const sim::ChainJoint& cj = d.chain.joints[j];
     d.reference_pose_rad.push_back(0.5 * (cj.lower_rad + cj.upper_rad));
   }
-  d.inertia_poses = inertia_poses(d.chain).size();
-  d.plants = joint_plants(d);
+  const std::vector<JointVector> poses = inertia_poses(d.chain);
+  d.inertia_poses = poses.size();
+  d.plants = joint_plants(d, poses);
   for (std::size_t j = 0; j < d.joints.size(); ++j) {
     const RuleGains g = choose_position_gains(d.plants[j], d.chain.joints[j].effort_nm, kArmInitLoopRateHz);
     // Written to 3 figures: P and I = 2 P exactly, D rounded (half a percent at most).
