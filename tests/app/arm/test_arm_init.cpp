@@ -6,15 +6,16 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <string>
 #include <vector>
 
 #include "arm/actuator_rule.hpp"
 #include "arm/arm_init.hpp"
+#include "baxter_arm.hpp"
 #include "config/arm_config_file.hpp"
 #include "config/task_config.hpp"
+#include "csv_column.hpp"
 #include "experiment/compliance_plan.hpp"
 #include "planar_urdf.hpp"
 #include "purkinje/types/error.hpp"
@@ -25,22 +26,18 @@
 namespace purkinje::app {
 namespace {
 
+using testing::baxter_arm_options;
+using testing::csv_column;
+using testing::lines_of;
 using testing::planar_arm_urdf;
+using testing::read_text;
+using testing::trials_column;
+using testing::kBaxterSprings;
+using testing::kBaxterUrdf;
 using testing::TempDir;
 
 const std::string kSource = PURKINJE_SOURCE_DIR;
-const std::string kBaxterUrdf = kSource + "/config/baxter/baxter.urdf";
-const std::vector<double> kBaxterSprings = {843, 843, 843, 843, 250, 250, 250};  // the shipped arm's
-
-ArmInitOptions baxter_options(const TempDir& dir) {
-  ArmInitOptions o;
-  o.urdf_path = kBaxterUrdf;
-  o.base_link = "left_arm_mount";
-  o.tip_link = "left_hand";
-  o.stiffness_nm_per_rad = kBaxterSprings;
-  o.out_path = (dir.path() / "arm.yaml").string();
-  return o;
-}
+ArmInitOptions baxter_options(const TempDir& dir) { return baxter_arm_options((dir.path() / "arm.yaml").string()); }
 
 // One draft of Baxter's left arm for the tests that read it (a draft takes seconds: the P search).
 const ArmDraft& baxter_draft() {
@@ -147,16 +144,12 @@ TEST(ArmInit, APositionRunOnTheGeneratedArmTracksTheCircle) {
   o.out_dir = (dir.path() / "run").string();
   o.telemetry = TelemetryMode::kNone;
   ASSERT_EQ(run_task(o), 0);
-  std::ifstream trials(dir.path() / "run" / "trials.csv");
-  std::string header, row;
-  std::getline(trials, header);
-  std::getline(trials, row);
-  ASSERT_EQ(header.substr(0, 30), "trial,task,controller,mae_rad,");
-  const std::size_t at = row.find(",position,");
-  ASSERT_NE(at, std::string::npos) << row;
-  const double mae = std::stod(row.substr(at + 10));
+  const std::filesystem::path trials = dir.path() / "run" / "trials.csv";
+  ASSERT_EQ(lines_of(read_text(trials)).front().substr(0, 30), "trial,task,controller,mae_rad,");
+  ASSERT_EQ(csv_column(trials, "controller"), std::vector<std::string>{"position"});
+  const double mae = trials_column(trials, "mae_rad").front();
   EXPECT_GT(mae, 0.0);
-  EXPECT_LT(mae, 2 * 0.077) << row;
+  EXPECT_LT(mae, 2 * 0.077);
 }
 
 TEST(ArmInit, RigidArmHasNoRotorAndLoads) {

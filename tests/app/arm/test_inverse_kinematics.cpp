@@ -11,11 +11,13 @@
 #include <string>
 #include <vector>
 
-#include "arm/chain_kinematics.hpp"
 #include "arm/arm_init.hpp"
+#include "arm/chain_kinematics.hpp"
 #include "arm/inverse_kinematics.hpp"
 #include "arm/trajectory_command.hpp"
+#include "baxter_arm.hpp"
 #include "config/arm_config_file.hpp"
+#include "csv_column.hpp"
 #include "planar_urdf.hpp"
 #include "purkinje/sim/arm_model.hpp"
 #include "purkinje/sim/urdf_chain.hpp"
@@ -28,7 +30,9 @@
 namespace purkinje::app {
 namespace {
 
+using testing::csv_column;
 using testing::planar_arm_urdf;
+using testing::trials_column;
 using testing::TempDir;
 
 const std::string kSource = PURKINJE_SOURCE_DIR;
@@ -239,12 +243,7 @@ TEST(Trajectory, ReachesStartTogetherAndTouchEachTargetHalfway) {
 // twice the factory baseline's circle MAE.
 TEST(Trajectory, FromTheUrdfToAPositionRun) {
   TempDir dir;
-  ArmInitOptions arm;
-  arm.urdf_path = kSource + "/config/baxter/baxter.urdf";
-  arm.base_link = "left_arm_mount";
-  arm.tip_link = "left_hand";
-  arm.stiffness_nm_per_rad = {843, 843, 843, 843, 250, 250, 250};
-  arm.out_path = (dir.path() / "arm.yaml").string();
+  const ArmInitOptions arm = testing::baxter_arm_options((dir.path() / "arm.yaml").string());
   ASSERT_EQ(arm_init(arm), 0);
   TrajectoryOptions o = baxter_circle(dir);
   o.arm_path = arm.out_path;
@@ -265,13 +264,10 @@ TEST(Trajectory, FromTheUrdfToAPositionRun) {
   run.out_dir = (dir.path() / "run").string();
   run.telemetry = TelemetryMode::kNone;
   EXPECT_EQ(run_task(run), 0);
-  std::ifstream trials(run.out_dir + "/trials.csv");
-  std::string header, row;
-  std::getline(trials, header);
-  std::getline(trials, row);
-  const std::size_t at = row.find(",circle,position,");
-  ASSERT_NE(at, std::string::npos) << row;
-  EXPECT_LT(std::stod(row.substr(at + 17)), 2 * 0.077) << row;  // twice the factory baseline's circle MAE (Table III)
+  const std::filesystem::path trials = run.out_dir + "/trials.csv";
+  ASSERT_EQ(csv_column(trials, "task"), std::vector<std::string>{"circle"});
+  ASSERT_EQ(csv_column(trials, "controller"), std::vector<std::string>{"position"});
+  EXPECT_LT(trials_column(trials, "mae_rad").front(), 2 * 0.077);  // twice the factory baseline's circle MAE (Table III)
 }
 
 std::string refusal(const TrajectoryOptions& o) {

@@ -3,14 +3,13 @@
 // controller and of the cerebellum, one micro-complex per joint (docs/your-arm.md).
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
 #include "arm/arm_init.hpp"
 #include "arm/trajectory_command.hpp"
+#include "csv_column.hpp"
 #include "run/run_options.hpp"
 #include "run/run_task.hpp"
 #include "temp_dir.hpp"
@@ -19,22 +18,9 @@ namespace purkinje::app {
 namespace {
 
 using testing::TempDir;
+using testing::trials_column;
 
 const std::string kHexa6 = std::string(PURKINJE_SOURCE_DIR) + "/config/arms/hexa6/";
-
-// Each trial's (delay-aligned, for the cerebellum) MAE from a run's trials.csv.
-std::vector<double> trial_maes(const std::filesystem::path& trials_csv, bool aligned) {
-  std::ifstream in(trials_csv);
-  std::string line;
-  std::getline(in, line);  // trial,task,controller,mae_rad,mae_aligned_rad,...
-  std::vector<double> maes;
-  while (std::getline(in, line)) {
-    std::size_t at = 0;
-    for (int comma = 0; comma < (aligned ? 4 : 3); ++comma) at = line.find(',', at) + 1;
-    maes.push_back(std::stod(line.substr(at)));
-  }
-  return maes;
-}
 
 int run(const std::string& task, const std::string& controller, int trials, const std::filesystem::path& out) {
   RunOptions o;
@@ -68,13 +54,13 @@ TEST(SecondArm, Hexa6FromItsUrdfTracksThePapersCircleAndTheCerebellumRunsOnItsSi
   // A position loop tracks it as one does: within the factory baseline's circle MAE, 0.077 rad
   // (the paper's Table III); measured 0.019-0.021 rad.
   ASSERT_EQ(run(task, "position", 2, dir.path() / "position"), 0);
-  for (double mae : trial_maes(dir.path() / "position" / "trials.csv", false)) EXPECT_LT(mae, 0.077);
+  for (double mae : trials_column(dir.path() / "position" / "trials.csv", "mae_rad")) EXPECT_LT(mae, 0.077);
 
   // The cerebellum from scratch: six micro-complexes, every torque within the arm's limits, the
   // error of an untrained network (the paper's initial stage, 0.115-0.165 rad) and no worse than
   // the arm left to fall under gravity could make it (below 1 rad on average).
   ASSERT_EQ(run(task, "cerebellar", 2, dir.path() / "cerebellar"), 0);
-  const std::vector<double> maes = trial_maes(dir.path() / "cerebellar" / "trials.csv", true);
+  const std::vector<double> maes = trials_column(dir.path() / "cerebellar" / "trials.csv", "mae_aligned_rad");
   ASSERT_EQ(maes.size(), 2u);
   for (double mae : maes) {
     EXPECT_GT(mae, 0.077);  // not yet learnt: worse than the position loop's bound above
